@@ -1,0 +1,245 @@
+//! The geometric queries the guidance needs, in two flavours: the thesis's m-files line by line
+//! (`get_intersect.m`, `dist_to.m`, the ray tests of `get_dist_array.m` and `get_oos.m`), and
+//! exact versions for the other modes and for the simulator's collision check.
+//!
+//! The m-files index points as (North, East); here points are [`Vec2`] (east, north) and every
+//! formula is written in the m-files' (x = north, y = east) so it can be checked against them.
+
+use crate::units::{Heading, Vec2};
+
+/// The m-files' tolerance for strict "between the endpoints" tests and parallel lines (`tol`).
+pub const THESIS_TOL: f64 = 1e-12;
+
+/// `get_intersect.m`: the intersection of the line through `a`-`b` with the line through `pos`
+/// along `psi`, by Cramer's rule, including its special cases: a wall of constant north gets the
+/// slope 1e50; parallel coincident lines return the endpoint nearer `pos`; parallel distinct
+/// lines return a dummy point 100 m beyond `a`, on the wall's line but outside the wall.
+pub fn get_intersect(a: Vec2, b: Vec2, pos: Vec2, psi: Heading) -> Vec2 {
+    // x = north, y = east, as in the m-file.
+    let (x1, y1, x2, y2) = (a.north, a.east, b.north, b.east);
+    let a1 = if x2 - x1 == 0.0 {
+        1e50
+    } else {
+        -((y2 - y1) / (x2 - x1))
+    };
+    let b1 = 1.0;
+    let d1 = a1 * x1 + y1;
+    let a2 = -libm::tan(psi.radians());
+    let b2 = 1.0;
+    let d2 = a2 * pos.north + pos.east;
+    let det = a1 * b2 - b1 * a2;
+    if libm::fabs(det) > THESIS_TOL {
+        let xint = (d1 * b2 - b1 * d2) / det;
+        let yint = (a1 * d2 - d1 * a2) / det;
+        Vec2::new(yint, xint)
+    } else if libm::fabs(a2 * x1 + y1 - d2) < THESIS_TOL || libm::fabs(a2 * x2 + y2 - d2) < THESIS_TOL
+    {
+        // Coincident: the trajectory runs along the wall and meets the nearer endpoint.
+        if a.distance(pos) < b.distance(pos) {
+            a
+        } else {
+            b
+        }
+    } else {
+        // Never meets: a dummy point on the wall's line, 100 m behind `a`.
+        let theta = libm::atan2(y2 - y1, x2 - x1);
+        Vec2::new(y1 - 100.0 * libm::sin(theta), x1 - 100.0 * libm::cos(theta))
+    }
+}
+
+/// The m-files' strict "inside the segment" test: the point lies strictly between the endpoints
+/// in north, or strictly between them in east, by more than [`THESIS_TOL`].
+pub fn strictly_between_endpoints(a: Vec2, b: Vec2, p: Vec2) -> bool {
+    let t = THESIS_TOL;
+    let between = |lo: f64, hi: f64, v: f64| (hi - v > t && v - lo > t) || (lo - v > t && v - hi > t);
+    between(a.north, b.north, p.north) || between(a.east, b.east, p.east)
+}
+
+/// The ray test of `get_dist_array.m`, `get_obs.m`, `get_obs2.m` and `get_oos.m`: the line along
+/// `psi` from `pos` meets the wall `a`-`b` strictly between its endpoints, less than 90 deg off
+/// `psi` as seen from `pos` (i.e. ahead, not behind).
+pub fn ray_hits_thesis(a: Vec2, b: Vec2, pos: Vec2, psi: Heading) -> bool {
+    let p = get_intersect(a, b, pos, psi);
+    let ang = Heading::bearing(pos, p);
+    psi.separation(ang) < core::f64::consts::FRAC_PI_2 && strictly_between_endpoints(a, b, p)
+}
+
+/// Exact ray-segment test: the ray from `pos` along `psi` meets the closed segment `a`-`b` at
+/// a distance >= 0 along the ray. Returns that distance.
+pub fn ray_segment_hit(a: Vec2, b: Vec2, pos: Vec2, psi: Heading) -> Option<f64> {
+    let d = Vec2::from_heading(psi);
+    let e = b - a;
+    let denom = d.cross(e);
+    let w = a - pos;
+    if denom == 0.0 {
+        // Parallel: a hit only if collinear and some of the segment is ahead.
+        if w.cross(d) != 0.0 {
+            return None;
+        }
+        let ta = w.dot(d);
+        let tb = (b - pos).dot(d);
+        let t = if ta >= 0.0 && tb >= 0.0 {
+            ta.min(tb)
+        } else if ta >= 0.0 || tb >= 0.0 {
+            0.0
+        } else {
+            return None;
+        };
+        return Some(t);
+    }
+    let t = w.cross(e) / denom;
+    let s = w.cross(d) / denom;
+    if t >= 0.0 && (0.0..=1.0).contains(&s) {
+        Some(t)
+    } else {
+        None
+    }
+}
+
+/// `dist_to.m`: the least of the distances from `pos` to five points of the wall (its endpoints
+/// and the points at 1/4, 1/2 and 3/4 of its length). Never less than the exact distance.
+pub fn five_point_distance(a: Vec2, b: Vec2, pos: Vec2) -> f64 {
+    let mid = Vec2::new((a.east + b.east) / 2.0, (a.north + b.north) / 2.0);
+    let left = Vec2::new((a.east + mid.east) / 2.0, (a.north + mid.north) / 2.0);
+    let right = Vec2::new((mid.east + b.east) / 2.0, (mid.north + b.north) / 2.0);
+    let mut d = a.distance(pos);
+    for q in [b, mid, left, right] {
+        let dq = q.distance(pos);
+        if dq < d {
+            d = dq;
+        }
+    }
+    d
+}
+
+/// Exact distance from `p` to the segment `a`-`b`, metres.
+pub fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    let e = b - a;
+    let len2 = e.dot(e);
+    if len2 == 0.0 {
+        return p.distance(a);
+    }
+    let s = ((p - a).dot(e) / len2).clamp(0.0, 1.0);
+    p.distance(a + e * s)
+}
+
+/// True when the closed segments `p0`-`p1` and `q0`-`q1` share a point.
+pub fn segments_intersect(p0: Vec2, p1: Vec2, q0: Vec2, q1: Vec2) -> bool {
+    let o1 = (p1 - p0).cross(q0 - p0);
+    let o2 = (p1 - p0).cross(q1 - p0);
+    let o3 = (q1 - q0).cross(p0 - q0);
+    let o4 = (q1 - q0).cross(p1 - q0);
+    if ((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0))
+        && ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0))
+    {
+        return true;
+    }
+    // Touching or collinear cases: an endpoint lies on the other segment.
+    point_segment_distance(q0, p0, p1) == 0.0
+        || point_segment_distance(q1, p0, p1) == 0.0
+        || point_segment_distance(p0, q0, q1) == 0.0
+        || point_segment_distance(p1, q0, q1) == 0.0
+}
+
+/// Exact distance between the closed segments `p0`-`p1` and `q0`-`q1`, metres (0 if they cross).
+pub fn segment_segment_distance(p0: Vec2, p1: Vec2, q0: Vec2, q1: Vec2) -> f64 {
+    if segments_intersect(p0, p1, q0, q1) {
+        return 0.0;
+    }
+    let mut d = point_segment_distance(p0, q0, q1);
+    for c in [
+        point_segment_distance(p1, q0, q1),
+        point_segment_distance(q0, p0, p1),
+        point_segment_distance(q1, p0, p1),
+    ] {
+        if c < d {
+            d = c;
+        }
+    }
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(p: Vec2, e: f64, n: f64) -> bool {
+        (p.east - e).abs() < 1e-9 && (p.north - n).abs() < 1e-9
+    }
+
+    #[test]
+    fn get_intersect_crossing() {
+        // An east-west wall at north = 10 (constant north: the 1e50 slope branch).
+        let (a, b) = (Vec2::new(-5.0, 10.0), Vec2::new(5.0, 10.0));
+        let p = get_intersect(a, b, Vec2::new(0.0, 0.0), Heading::NORTH);
+        assert!(close(p, 0.0, 10.0), "{p:?}");
+        // A diagonal wall crossed by a ray heading east.
+        let (a, b) = (Vec2::new(10.0, -5.0), Vec2::new(20.0, 5.0));
+        let p = get_intersect(a, b, Vec2::new(0.0, 0.0), Heading::from_degrees(90.0));
+        assert!(close(p, 15.0, 0.0), "{p:?}");
+        assert!(ray_hits_thesis(a, b, Vec2::new(0.0, 0.0), Heading::from_degrees(90.0)));
+    }
+
+    #[test]
+    fn get_intersect_parallel_distinct_gives_dummy_point_outside_wall() {
+        // A wall running north, parallel to the ray but 5 m east of it.
+        let (a, b) = (Vec2::new(5.0, 10.0), Vec2::new(5.0, 20.0));
+        let p = get_intersect(a, b, Vec2::new(0.0, 0.0), Heading::NORTH);
+        assert!(close(p, 5.0, -90.0), "{p:?}");
+        assert!(!ray_hits_thesis(a, b, Vec2::new(0.0, 0.0), Heading::NORTH));
+    }
+
+    #[test]
+    fn get_intersect_coincident_gives_nearer_endpoint() {
+        let (a, b) = (Vec2::new(0.0, 30.0), Vec2::new(0.0, 10.0));
+        let p = get_intersect(a, b, Vec2::new(0.0, 0.0), Heading::NORTH);
+        assert!(close(p, 0.0, 10.0), "{p:?}");
+        // The nearer endpoint is not strictly inside: the thesis's ray test says no hit.
+        assert!(!ray_hits_thesis(a, b, Vec2::new(0.0, 0.0), Heading::NORTH));
+    }
+
+    #[test]
+    fn get_intersect_behind_is_found_but_rejected_by_ray_test() {
+        let (a, b) = (Vec2::new(-5.0, -10.0), Vec2::new(5.0, -10.0));
+        let p = get_intersect(a, b, Vec2::new(0.0, 0.0), Heading::NORTH);
+        assert!(close(p, 0.0, -10.0), "{p:?}");
+        assert!(!ray_hits_thesis(a, b, Vec2::new(0.0, 0.0), Heading::NORTH));
+        assert_eq!(ray_segment_hit(a, b, Vec2::new(0.0, 0.0), Heading::NORTH), None);
+    }
+
+    #[test]
+    fn exact_ray_hit_distance() {
+        let (a, b) = (Vec2::new(-5.0, 10.0), Vec2::new(5.0, 10.0));
+        let t = ray_segment_hit(a, b, Vec2::new(0.0, 0.0), Heading::NORTH).unwrap();
+        assert!((t - 10.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn five_point_distance_bounds_exact_distance() {
+        let (a, b) = (Vec2::new(-15.0, 10.0), Vec2::new(15.0, 10.0));
+        let p = Vec2::new(3.0, 0.0);
+        let exact = point_segment_distance(p, a, b);
+        let five = five_point_distance(a, b, p);
+        assert!((exact - 10.0).abs() < 1e-12);
+        // Nearest sample is the midpoint (0, 10): sqrt(9 + 100).
+        assert!((five - 109f64.sqrt()).abs() < 1e-12);
+        assert!(five >= exact);
+    }
+
+    #[test]
+    fn segment_distances() {
+        let d = segment_segment_distance(
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.0, 1.0),
+            Vec2::new(1.0, 0.5),
+            Vec2::new(2.0, 0.5),
+        );
+        assert!((d - 1.0).abs() < 1e-12);
+        assert!(segments_intersect(
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(0.0, 1.0),
+            Vec2::new(1.0, 0.0)
+        ));
+    }
+}

@@ -1,0 +1,37 @@
+//! The guidance core of mavguide: units and frames, the geometry the guidance needs, obstacles
+//! with their Voronoi vectors, what the sensors report, and the five-state automaton of
+//! R. J. Dailey, *An Automaton Approach to Guiding an Air Vehicle Through an Obstacle Field*
+//! (MIT, 2002).
+//!
+//! `no_std` and allocation-free: the automaton could run on a flight controller fed by real
+//! sensors. It knows nothing of maps, files, spatial indexes or the simulator.
+//!
+//! ```
+//! use mavguide_core::{Automaton, GuidanceInput, Heading, Observation, ThesisParams, Vec2, State};
+//! let mut guidance = Automaton::new(ThesisParams::default());
+//! let input = GuidanceInput {
+//!     position: Vec2::new(0.0, 0.0),
+//!     heading: Heading::NORTH,
+//!     target: Vec2::new(0.0, 200.0),
+//!     observation: Observation::default(),
+//! };
+//! let out = guidance.step(&input);
+//! assert_eq!(out.state, State::Straight);
+//! assert_eq!(out.yaw_rate_cmd.rps(), 0.0);
+//! ```
+#![no_std]
+#![deny(missing_docs)]
+#![warn(clippy::std_instead_of_core)]
+
+pub mod automaton;
+pub mod geometry;
+pub mod obstacle;
+pub mod observation;
+pub mod params;
+pub mod units;
+
+pub use automaton::{Automaton, GuidanceInput, GuidanceOutput, State, Transition};
+pub use obstacle::{Corner, End, Obstacle, ObstacleId};
+pub use observation::{closest_on_ray, Detection, Observation, SensorModel};
+pub use params::ThesisParams;
+pub use units::{Angle, Heading, Vec2, YawRate};

@@ -1,0 +1,1 @@
+//! mavguide-sensors
