@@ -1,1 +1,45 @@
-//! mavguide-io
+//! mavguide's file formats other than maps: scenario files (TOML), run reports (JSON) and
+//! trajectories (CSV), as DESIGN.md specifies them. Only this crate (and `mavguide-maps` for map
+//! files) serializes; the simulator works on plain Rust types.
+#![deny(missing_docs)]
+
+mod report;
+mod scenario;
+mod trajectory;
+
+pub use report::{RunReport, TransitionReport, CollisionReport};
+pub use scenario::{ScenarioFile, StartSpec, TargetSpec, SensorSpec, GuidanceSpec, VehicleSpec, SimSpec, ScenarioBuild};
+pub use trajectory::write_trajectory_csv;
+
+use std::path::PathBuf;
+
+/// A problem with an input file or value, naming the file and the field.
+#[derive(Debug, thiserror::Error)]
+pub enum InputError {
+    /// The file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML, or a field has the wrong type or an unknown name.
+    #[error("{path}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message (with line and column).
+        message: String,
+    },
+    /// A field has a value that cannot be used.
+    #[error("{origin}: {field}: {problem}")]
+    Field {
+        /// The file, or "command line".
+        origin: String,
+        /// The field, e.g. `start.position`.
+        field: String,
+        /// What is wrong.
+        problem: String,
+    },
+}

@@ -1,1 +1,188 @@
-//! mavguide-vehicle
+//! The aircraft as the simulator sees it: the [`Vehicle`] trait, and the [`Kinematic`] model
+//! (constant speed, yaw rate following the command through a first-order lag).
+//!
+//! A vehicle is advanced by the simulator with a heading-rate command; it knows nothing of maps,
+//! sensors or guidance. The 6-DOF MAV of the thesis's Appendix A.1 implements the same trait.
+//!
+//! ```
+//! use mavguide_vehicle::{Kinematic, KinematicParams, Pose, Vehicle};
+//! use mavguide_core::{Heading, Vec2, YawRate};
+//! let mut v = Kinematic::new(KinematicParams::default(), Pose { position: Vec2::new(0.0, 0.0), heading: Heading::NORTH });
+//! for _ in 0..100 { v.advance(YawRate::ZERO, 0.01); }
+//! assert!((v.pose().position.north - 10.0).abs() < 1e-9); // 10 m/s for 1 s
+//! ```
+#![deny(missing_docs)]
+
+use mavguide_core::{Heading, Vec2, YawRate};
+
+/// Where the aircraft is and where it points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// Position in the local frame, metres.
+    pub position: Vec2,
+    /// Heading (of the velocity over ground).
+    pub heading: Heading,
+}
+
+/// Extra quantities a full aircraft model reports (altitude, attitude, controls), for logs and
+/// plots. A kinematic model has none.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Telemetry {
+    /// Altitude above ground, metres.
+    pub altitude_m: Option<f64>,
+    /// Bank angle, radians, positive = right wing down.
+    pub bank_rad: Option<f64>,
+}
+
+/// An aircraft model the simulator can fly.
+pub trait Vehicle {
+    /// Current pose.
+    fn pose(&self) -> Pose;
+    /// Current heading rate, rad/s, positive = turning right.
+    fn yaw_rate(&self) -> YawRate;
+    /// Current speed over ground, m/s.
+    fn speed_mps(&self) -> f64;
+    /// Advance the model by `dt_s` seconds with the guidance's heading-rate command held.
+    fn advance(&mut self, yaw_rate_cmd: YawRate, dt_s: f64);
+    /// Extra quantities for logs; none by default.
+    fn telemetry(&self) -> Telemetry {
+        Telemetry::default()
+    }
+}
+
+/// Parameters of the kinematic aircraft.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KinematicParams {
+    /// Constant speed, m/s (the thesis's MAV flies at 10 m/s).
+    pub speed_mps: f64,
+    /// Time constant of the yaw-rate response, s (the thesis's ~40 ms yaw loop, section 4.1.4).
+    pub yaw_time_constant_s: f64,
+    /// The command is saturated to this magnitude, rad/s (the thesis's 2 rad/s usable rate).
+    pub max_yaw_rate_rps: f64,
+}
+
+impl Default for KinematicParams {
+    fn default() -> Self {
+        Self {
+            speed_mps: 10.0,
+            yaw_time_constant_s: 0.04,
+            max_yaw_rate_rps: 2.0,
+        }
+    }
+}
+
+/// A point-mass aircraft at constant speed whose heading rate follows the command through a
+/// first-order lag. Each step is integrated exactly for a command held over the step: the lag in
+/// closed form, the heading by the lag's mean rate, the position along the resulting circular arc.
+#[derive(Clone, Debug)]
+pub struct Kinematic {
+    params: KinematicParams,
+    pose: Pose,
+    yaw_rate: f64,
+}
+
+impl Kinematic {
+    /// A kinematic aircraft at `pose`, not turning.
+    pub fn new(params: KinematicParams, pose: Pose) -> Self {
+        Self {
+            params,
+            pose,
+            yaw_rate: 0.0,
+        }
+    }
+}
+
+impl Vehicle for Kinematic {
+    fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    fn yaw_rate(&self) -> YawRate {
+        YawRate::from_rps(self.yaw_rate)
+    }
+
+    fn speed_mps(&self) -> f64 {
+        self.params.speed_mps
+    }
+
+    fn advance(&mut self, yaw_rate_cmd: YawRate, dt_s: f64) {
+        let cmd = yaw_rate_cmd.clamped(self.params.max_yaw_rate_rps).rps();
+        let tau = self.params.yaw_time_constant_s;
+        let r0 = self.yaw_rate;
+        let (r1, mean) = if tau > 0.0 {
+            let decay = (-dt_s / tau).exp();
+            (cmd + (r0 - cmd) * decay, cmd + (r0 - cmd) * tau / dt_s * (1.0 - decay))
+        } else {
+            (cmd, cmd)
+        };
+        let v = self.params.speed_mps;
+        let psi0 = self.pose.heading.radians();
+        let dpsi = mean * dt_s;
+        let psi1 = psi0 + dpsi;
+        let d = if dpsi.abs() > 1e-9 {
+            // Exact arc at the constant rate `mean`.
+            let k = v / mean;
+            Vec2::new(k * (psi0.cos() - psi1.cos()), k * (psi1.sin() - psi0.sin()))
+        } else {
+            let mid = psi0 + dpsi / 2.0;
+            Vec2::new(v * dt_s * mid.sin(), v * dt_s * mid.cos())
+        };
+        self.pose.position = self.pose.position + d;
+        self.pose.heading = Heading::from_radians(psi1);
+        self.yaw_rate = r1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at_origin() -> Kinematic {
+        Kinematic::new(
+            KinematicParams::default(),
+            Pose {
+                position: Vec2::new(0.0, 0.0),
+                heading: Heading::NORTH,
+            },
+        )
+    }
+
+    #[test]
+    fn yaw_rate_lags_command_by_time_constant() {
+        let mut v = at_origin();
+        for _ in 0..4 {
+            v.advance(YawRate::from_rps(1.0), 0.01);
+        }
+        // After one time constant: 1 - e^-1 of the step.
+        assert!((v.yaw_rate().rps() - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
+    }
+
+    #[test]
+    fn command_saturates_at_two_rad_per_s() {
+        let mut v = at_origin();
+        for _ in 0..200 {
+            v.advance(YawRate::from_rps(5.0), 0.01);
+        }
+        assert!((v.yaw_rate().rps() - 2.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn steady_turn_is_a_circle_of_radius_v_over_r() {
+        let mut v = at_origin();
+        // Settle the lag, then fly a full circle at 1 rad/s: radius 10 m.
+        for _ in 0..100 {
+            v.advance(YawRate::from_rps(1.0), 0.01);
+        }
+        let start = v.pose().position;
+        let steps = (2.0 * std::f64::consts::PI / 0.01).round() as usize;
+        let mut max_dist: f64 = 0.0;
+        for _ in 0..steps {
+            v.advance(YawRate::from_rps(1.0), 0.01);
+            max_dist = max_dist.max(v.pose().position.distance(start));
+        }
+        assert!((max_dist - 20.0).abs() < 0.01, "diameter {max_dist}");
+        assert!(v.pose().position.distance(start) < 0.05);
+        // Right turn from north: the circle's centre lies east.
+        assert!(v.pose().heading.radians().abs() < 3.2);
+    }
+}

@@ -1,0 +1,300 @@
+//! [`World::build`]: validation, splitting, Voronoi vectors, obstacles, indexes, statistics.
+
+use geo::coordinate_position::CoordPos;
+use geo::dimensions::Dimensions;
+use geo::{Coord, LineString, Polygon, Relate};
+use mavguide_core::{Corner, End, Heading, Obstacle, Vec2};
+use rstar::primitives::{GeomWithData, Rectangle};
+use rstar::{RTree, AABB};
+use std::f64::consts::PI;
+
+use crate::index::WallIndex;
+use crate::validate::{check_line, check_polygon, clean_chain, Chain};
+use crate::voronoi::{free_on_right, line_voronoi, ring_voronoi, split_chain};
+use crate::{
+    Bounds, Building, BuildOptions, MapError, MapFeature, MapGeometry, MapStats, Warning, World,
+};
+
+enum Kind {
+    Polygon(Vec<Chain>),
+    Line(Chain),
+}
+
+struct Item {
+    feature: usize,
+    part: usize,
+    kind: Kind,
+}
+
+fn err(feature: usize, part: usize, ring: Option<usize>, problem: String) -> MapError {
+    MapError {
+        feature: Some(feature),
+        part,
+        ring,
+        problem,
+    }
+}
+
+fn part_name(feature: usize, part: usize) -> String {
+    if part > 0 {
+        format!("feature {feature} part {part}")
+    } else {
+        format!("feature {feature}")
+    }
+}
+
+pub(crate) fn build(
+    features: Vec<MapFeature>,
+    opts: &BuildOptions,
+) -> Result<(World, Vec<Warning>), MapError> {
+    if let Some(m) = opts.max_segment_m {
+        if !(m.is_finite() && m > 0.0) {
+            return Err(MapError::whole_map(format!(
+                "maximum segment length must be a positive number of metres (got {m})"
+            )));
+        }
+    }
+    if features.is_empty() {
+        return Err(MapError::whole_map(
+            "empty map: no buildings or walls".to_string(),
+        ));
+    }
+
+    // 1. Clean and validate every part.
+    let mut items = Vec::with_capacity(features.len());
+    for f in &features {
+        let kind = match &f.geometry {
+            MapGeometry::Polygon(rings) => {
+                if rings.is_empty() {
+                    return Err(err(f.index, f.part, None, "polygon has no rings".into()));
+                }
+                let mut cleaned = Vec::with_capacity(rings.len());
+                for (r, ring) in rings.iter().enumerate() {
+                    cleaned.push(
+                        clean_chain(ring, true).map_err(|p| err(f.index, f.part, Some(r), p))?,
+                    );
+                }
+                check_polygon(&cleaned).map_err(|(r, p)| err(f.index, f.part, Some(r), p))?;
+                Kind::Polygon(cleaned)
+            }
+            MapGeometry::LineString(pts) => {
+                let line = clean_chain(pts, false).map_err(|p| err(f.index, f.part, None, p))?;
+                check_line(&line).map_err(|p| err(f.index, f.part, None, p))?;
+                Kind::Line(line)
+            }
+        };
+        items.push(Item {
+            feature: f.index,
+            part: f.part,
+            kind,
+        });
+    }
+
+    // 2. Overlapping buildings: candidate pairs from an R-tree of bounding boxes, then geo's
+    //    relate (interiors intersecting). Buildings that merely share a wall do not warn.
+    let warnings = overlap_warnings(&items);
+
+    // 3. Split long walls, compute Voronoi vectors, make the obstacles.
+    let inside_max = 2.0 * PI / 3.0;
+    let outside_min = 4.0 * PI / 3.0;
+    let mut obstacles = Vec::new();
+    let mut obstacle_feature = Vec::new();
+    let mut buildings = Vec::new();
+    let (mut walls, mut rings_n, mut holes) = (0, 0, 0);
+    let (mut inside_corners, mut outside_corners) = (0, 0);
+    let mut count_corner = |o: &Obstacle, end: End| match o.corner(end, inside_max, outside_min) {
+        Corner::Inside => inside_corners += 1,
+        Corner::Outside => outside_corners += 1,
+        Corner::Neither => {}
+    };
+    let split = |pts: &[Vec2], closed: bool| match opts.max_segment_m {
+        Some(m) => split_chain(pts, closed, m),
+        None => pts.to_vec(),
+    };
+    for item in &items {
+        match &item.kind {
+            Kind::Polygon(rings) => {
+                let mut kept = Vec::with_capacity(rings.len());
+                for (r, ring) in rings.iter().enumerate() {
+                    rings_n += 1;
+                    if r > 0 {
+                        holes += 1;
+                    }
+                    let pts = split(&ring.pts, true);
+                    let right = free_on_right(&pts, r > 0);
+                    let v: Vec<Heading> = ring_voronoi(&pts, right).map_err(|k| {
+                        err(
+                            item.feature,
+                            item.part,
+                            Some(r),
+                            format!(
+                                "degenerate corner (no free-space bisector) at east {:.1}, north {:.1}",
+                                pts[k].east, pts[k].north
+                            ),
+                        )
+                    })?;
+                    let n = pts.len();
+                    for k in 0..n {
+                        let o = Obstacle {
+                            a: pts[k],
+                            b: pts[(k + 1) % n],
+                            voronoi_a: v[k],
+                            voronoi_b: v[(k + 1) % n],
+                        };
+                        count_corner(&o, End::A);
+                        obstacles.push(o);
+                        obstacle_feature.push(item.feature);
+                    }
+                    kept.push(ring.pts.clone());
+                }
+                buildings.push(Building {
+                    feature: item.feature,
+                    rings: kept,
+                });
+            }
+            Kind::Line(line) => {
+                walls += 1;
+                let pts = split(&line.pts, false);
+                let v = line_voronoi(&pts);
+                let n = pts.len();
+                for k in 0..n - 1 {
+                    let o = Obstacle {
+                        a: pts[k],
+                        b: pts[k + 1],
+                        voronoi_a: v[k],
+                        voronoi_b: v[k + 1],
+                    };
+                    count_corner(&o, End::A);
+                    if k == n - 2 {
+                        count_corner(&o, End::B);
+                    }
+                    obstacles.push(o);
+                    obstacle_feature.push(item.feature);
+                }
+            }
+        }
+    }
+    if obstacles.len() > u32::MAX as usize {
+        return Err(MapError::whole_map(format!(
+            "too many wall segments ({})",
+            obstacles.len()
+        )));
+    }
+
+    // 4. Indexes and statistics.
+    let bounds = Bounds::of_points(obstacles.iter().flat_map(|o| [o.a, o.b]))
+        .expect("a non-empty map has obstacles");
+    let lengths = obstacles.iter().map(Obstacle::length);
+    let min_segment_m = lengths.clone().fold(f64::INFINITY, f64::min);
+    let max_segment_m = lengths.clone().fold(0.0, f64::max);
+    let mean_segment_m = lengths.sum::<f64>() / obstacles.len() as f64;
+    let stats = MapStats {
+        obstacles: obstacles.len(),
+        buildings: buildings.len(),
+        walls,
+        rings: rings_n,
+        holes,
+        min_segment_m,
+        mean_segment_m,
+        max_segment_m,
+        bounds,
+        inside_corners,
+        outside_corners,
+    };
+    let building_index = RTree::bulk_load(
+        buildings
+            .iter()
+            .enumerate()
+            .map(|(i, b)| GeomWithData::new(rect(&b.rings[0]), i))
+            .collect(),
+    );
+    let index = WallIndex::new(&obstacles);
+    Ok((
+        World {
+            obstacles,
+            obstacle_feature,
+            index,
+            buildings,
+            building_index,
+            stats,
+        },
+        warnings,
+    ))
+}
+
+fn rect(ring: &[Vec2]) -> Rectangle<[f64; 2]> {
+    let b = Bounds::of_points(ring.iter().copied()).expect("rings have points");
+    Rectangle::from_aabb(AABB::from_corners(
+        [b.min.east, b.min.north],
+        [b.max.east, b.max.north],
+    ))
+}
+
+fn geo_polygon(rings: &[Chain]) -> Polygon<f64> {
+    let ls = |c: &Chain| {
+        LineString::from(
+            c.pts
+                .iter()
+                .map(|p| Coord {
+                    x: p.east,
+                    y: p.north,
+                })
+                .collect::<Vec<_>>(),
+        )
+    };
+    Polygon::new(ls(&rings[0]), rings[1..].iter().map(ls).collect())
+}
+
+fn overlap_warnings(items: &[Item]) -> Vec<Warning> {
+    let polys: Vec<(usize, usize, &[Chain])> = items
+        .iter()
+        .filter_map(|it| match &it.kind {
+            Kind::Polygon(r) => Some((it.feature, it.part, r.as_slice())),
+            Kind::Line(_) => None,
+        })
+        .collect();
+    let boxes: Vec<Rectangle<[f64; 2]>> = polys.iter().map(|(_, _, r)| rect(&r[0].pts)).collect();
+    let tree = RTree::bulk_load(
+        boxes
+            .iter()
+            .enumerate()
+            .map(|(i, b)| GeomWithData::new(*b, i))
+            .collect::<Vec<_>>(),
+    );
+    let mut geo_cache: Vec<Option<Polygon<f64>>> = vec![None; polys.len()];
+    let mut warnings = Vec::new();
+    for i in 0..polys.len() {
+        let env = AABB::from_corners(boxes[i].lower(), boxes[i].upper());
+        let mut cands: Vec<usize> = tree
+            .locate_in_envelope_intersecting(&env)
+            .map(|e| e.data)
+            .filter(|&j| j > i)
+            .collect();
+        cands.sort_unstable();
+        for j in cands {
+            for k in [i, j] {
+                if geo_cache[k].is_none() {
+                    geo_cache[k] = Some(geo_polygon(polys[k].2));
+                }
+            }
+            let (pi, pj) = (
+                geo_cache[i].as_ref().expect("cached"),
+                geo_cache[j].as_ref().expect("cached"),
+            );
+            let im = pi.relate(pj);
+            if im.get(CoordPos::Inside, CoordPos::Inside) != Dimensions::Empty {
+                let (fi, parti, _) = polys[i];
+                let (fj, partj, _) = polys[j];
+                warnings.push(Warning {
+                    feature: Some(fi),
+                    message: format!(
+                        "buildings overlap: {} and {} (their interiors intersect)",
+                        part_name(fi, parti),
+                        part_name(fj, partj)
+                    ),
+                });
+            }
+        }
+    }
+    warnings
+}
