@@ -1,6 +1,8 @@
 //! The commands behind the parsed command line.
 
-use crate::args::{CheckArgs, Cli, Command, GuidanceArg, MapArgs, RunArgs, SensorModelArg, VehicleArg};
+use crate::args::{
+    CheckArgs, Cli, Command, GuidanceArg, MapArgs, RunArgs, SensorModelArg, VehicleArg,
+};
 use crate::Failure;
 use mavguide_io::{RunReport, ScenarioFile};
 use mavguide_maps::{load_map, Frame, LoadedMap, MapOptions};
@@ -21,7 +23,9 @@ fn input<E: std::fmt::Display>(e: E) -> Failure {
 fn read_map(path: &Path, args: &MapArgs) -> Result<LoadedMap, Failure> {
     if let Some(m) = args.max_segment {
         if !(m.is_finite() && m > 0.0) {
-            return Err(Failure::Input(format!("--max-segment must be a positive number, got {m}")));
+            return Err(Failure::Input(format!(
+                "--max-segment must be a positive number, got {m}"
+            )));
         }
     }
     let opts = MapOptions {
@@ -54,25 +58,34 @@ fn run(a: RunArgs) -> Result<(), Failure> {
         file.target.track = None;
     }
     if let Some(v) = a.vehicle {
-        file.vehicle.model = Some(match v {
-            VehicleArg::Kinematic => "kinematic",
-            VehicleArg::Mav6dof => "mav6dof",
-        }.into());
+        file.vehicle.model = Some(
+            match v {
+                VehicleArg::Kinematic => "kinematic",
+                VehicleArg::Mav6dof => "mav6dof",
+            }
+            .into(),
+        );
     }
     if let Some(g) = a.guidance {
-        file.guidance.mode = Some(match g {
-            GuidanceArg::Thesis => "thesis",
-            GuidanceArg::Enhanced => "enhanced",
-        }.into());
+        file.guidance.mode = Some(
+            match g {
+                GuidanceArg::Thesis => "thesis",
+                GuidanceArg::Enhanced => "enhanced",
+            }
+            .into(),
+        );
     }
     if let Some(r) = a.range {
         file.sensor.range_m = Some(r);
     }
     if let Some(m) = a.sensor_model {
-        file.sensor.model = Some(match m {
-            SensorModelArg::Thesis => "thesis",
-            SensorModelArg::Exact => "exact",
-        }.into());
+        file.sensor.model = Some(
+            match m {
+                SensorModelArg::Thesis => "thesis",
+                SensorModelArg::Exact => "exact",
+            }
+            .into(),
+        );
     }
     if let Some(t) = a.max_time {
         file.sim.max_time_s = Some(t);
@@ -96,8 +109,14 @@ fn run(a: RunArgs) -> Result<(), Failure> {
     } else {
         println!("outcome: {} after {:.2} s", report.outcome, report.time_s);
         println!("path length: {:.1} m", report.path_length_m);
-        println!("closest approach to a wall: {:.2} m", report.min_clearance_m);
-        println!("closest approach to the target: {:.2} m", report.min_target_distance_m);
+        println!(
+            "closest approach to a wall: {:.2} m",
+            report.min_clearance_m
+        );
+        println!(
+            "closest approach to the target: {:.2} m",
+            report.min_target_distance_m
+        );
         if let Some(c) = &report.collision {
             println!(
                 "collision: wall {} at ({:.2}, {:.2}), t = {:.2} s",
@@ -124,7 +143,10 @@ fn check(a: CheckArgs) -> Result<(), Failure> {
     let s = map.world.stats();
     let frame = match map.frame {
         Frame::Local => serde_json::json!({"kind": "local"}),
-        Frame::Wgs84 { origin_lat_deg, origin_lon_deg } => {
+        Frame::Wgs84 {
+            origin_lat_deg,
+            origin_lon_deg,
+        } => {
             serde_json::json!({"kind": "wgs84", "origin_lat_deg": origin_lat_deg, "origin_lon_deg": origin_lon_deg})
         }
     };
@@ -149,7 +171,10 @@ fn check(a: CheckArgs) -> Result<(), Failure> {
         println!("map: {}", a.map.display());
         match map.frame {
             Frame::Local => println!("frame: local (east, north metres)"),
-            Frame::Wgs84 { origin_lat_deg, origin_lon_deg } => println!(
+            Frame::Wgs84 {
+                origin_lat_deg,
+                origin_lon_deg,
+            } => println!(
                 "frame: WGS84, projected about lat {origin_lat_deg:.6}, lon {origin_lon_deg:.6}"
             ),
         }

@@ -12,8 +12,8 @@
 //! command here is the m-files' `Rc` with its sign flipped.
 
 use crate::geometry;
-use crate::obstacle::{Corner, End, ObstacleId};
 use crate::observation::{Detection, Observation, SensorModel};
+use crate::obstacle::{Corner, End, ObstacleId};
 use crate::params::ThesisParams;
 use crate::units::{Heading, Vec2, YawRate};
 use core::f64::consts::FRAC_PI_2;
@@ -245,7 +245,9 @@ impl Automaton {
                     Some(State::HeadToCorner)
                 }
                 // 3.4.1: [good_aim == 0 & Ocurr == 0].
-                Sensed::Nothing if s == State::Straight && !self.good_aim => Some(State::TargetHold),
+                Sensed::Nothing if s == State::Straight && !self.good_aim => {
+                    Some(State::TargetHold)
+                }
                 // 3.4.4: [good_aim == 1 | Ocurr == -1].
                 Sensed::Nothing | Sensed::AlreadyParallel
                     if s == State::TargetHold
@@ -334,7 +336,8 @@ impl Automaton {
                         End::B => d.obstacle.heading_ab(),
                     };
                     self.rc = self.sharp_turn(self.command, psi);
-                    self.obs_free = check_ang(self.command, psi, self.params.nearly_parallel_tol_rad);
+                    self.obs_free =
+                        check_ang(self.command, psi, self.params.nearly_parallel_tol_rad);
                 }
             }
             State::HoldAlongObs => {
@@ -375,7 +378,11 @@ impl Automaton {
             // well off the target, and only out to 3/4 of the range.
             if psi.separation(targdir) > p.path_check_angle_rad {
                 let near = p.detection_range_m * p.path_check_range_frac;
-                if let Some(d) = input.observation.direct_path.filter(|d| d.distance_m < near) {
+                if let Some(d) = input
+                    .observation
+                    .direct_path
+                    .filter(|d| d.distance_m < near)
+                {
                     self.hit = true;
                     return Sensed::Avoid(d);
                 }
@@ -502,7 +509,8 @@ impl Automaton {
         } else {
             err
         };
-        YawRate::from_rps(err * self.params.turn_gain_per_s).clamped(self.params.turn_rate_limit_rps)
+        YawRate::from_rps(err * self.params.turn_gain_per_s)
+            .clamped(self.params.turn_rate_limit_rps)
     }
 
     /// `get_ctRc.m`: the sharp-turn rate toward `command`, signed by the shorter way round.

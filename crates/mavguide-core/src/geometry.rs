@@ -32,7 +32,8 @@ pub fn get_intersect(a: Vec2, b: Vec2, pos: Vec2, psi: Heading) -> Vec2 {
         let xint = (d1 * b2 - b1 * d2) / det;
         let yint = (a1 * d2 - d1 * a2) / det;
         Vec2::new(yint, xint)
-    } else if libm::fabs(a2 * x1 + y1 - d2) < THESIS_TOL || libm::fabs(a2 * x2 + y2 - d2) < THESIS_TOL
+    } else if libm::fabs(a2 * x1 + y1 - d2) < THESIS_TOL
+        || libm::fabs(a2 * x2 + y2 - d2) < THESIS_TOL
     {
         // Coincident: the trajectory runs along the wall and meets the nearer endpoint.
         if a.distance(pos) < b.distance(pos) {
@@ -51,7 +52,8 @@ pub fn get_intersect(a: Vec2, b: Vec2, pos: Vec2, psi: Heading) -> Vec2 {
 /// in north, or strictly between them in east, by more than [`THESIS_TOL`].
 pub fn strictly_between_endpoints(a: Vec2, b: Vec2, p: Vec2) -> bool {
     let t = THESIS_TOL;
-    let between = |lo: f64, hi: f64, v: f64| (hi - v > t && v - lo > t) || (lo - v > t && v - hi > t);
+    let between =
+        |lo: f64, hi: f64, v: f64| (hi - v > t && v - lo > t) || (lo - v > t && v - hi > t);
     between(a.north, b.north, p.north) || between(a.east, b.east, p.east)
 }
 
@@ -177,7 +179,12 @@ mod tests {
         let (a, b) = (Vec2::new(10.0, -5.0), Vec2::new(20.0, 5.0));
         let p = get_intersect(a, b, Vec2::new(0.0, 0.0), Heading::from_degrees(90.0));
         assert!(close(p, 15.0, 0.0), "{p:?}");
-        assert!(ray_hits_thesis(a, b, Vec2::new(0.0, 0.0), Heading::from_degrees(90.0)));
+        assert!(ray_hits_thesis(
+            a,
+            b,
+            Vec2::new(0.0, 0.0),
+            Heading::from_degrees(90.0)
+        ));
     }
 
     #[test]
@@ -204,7 +211,10 @@ mod tests {
         let p = get_intersect(a, b, Vec2::new(0.0, 0.0), Heading::NORTH);
         assert!(close(p, 0.0, -10.0), "{p:?}");
         assert!(!ray_hits_thesis(a, b, Vec2::new(0.0, 0.0), Heading::NORTH));
-        assert_eq!(ray_segment_hit(a, b, Vec2::new(0.0, 0.0), Heading::NORTH), None);
+        assert_eq!(
+            ray_segment_hit(a, b, Vec2::new(0.0, 0.0), Heading::NORTH),
+            None
+        );
     }
 
     #[test]

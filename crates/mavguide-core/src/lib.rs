@@ -25,13 +25,13 @@
 
 pub mod automaton;
 pub mod geometry;
-pub mod obstacle;
 pub mod observation;
+pub mod obstacle;
 pub mod params;
 pub mod units;
 
 pub use automaton::{Automaton, GuidanceInput, GuidanceOutput, State, Transition};
-pub use obstacle::{Corner, End, Obstacle, ObstacleId};
 pub use observation::{closest_on_ray, Detection, Observation, SensorModel};
+pub use obstacle::{Corner, End, Obstacle, ObstacleId};
 pub use params::ThesisParams;
 pub use units::{Angle, Heading, Vec2, YawRate};

@@ -76,7 +76,8 @@ where
     let mut best: Option<Detection> = None;
     for (id, obstacle) in candidates {
         let d = model.distance(&obstacle, pos);
-        if !(d < range_m) {
+        // NaN distances are never detected.
+        if d.partial_cmp(&range_m) != Some(core::cmp::Ordering::Less) {
             continue;
         }
         let better = match &best {
@@ -115,7 +116,14 @@ mod tests {
             (ObstacleId(0), wall(8.0, 2.0)),
             (ObstacleId(2), wall(30.0, 2.0)),
         ];
-        let d = closest_on_ray(c, Vec2::default(), Heading::NORTH, 20.0, SensorModel::Thesis).unwrap();
+        let d = closest_on_ray(
+            c,
+            Vec2::default(),
+            Heading::NORTH,
+            20.0,
+            SensorModel::Thesis,
+        )
+        .unwrap();
         assert_eq!(d.id, ObstacleId(0));
         assert!((d.distance_m - 8.0).abs() < 1e-12);
     }
@@ -123,7 +131,9 @@ mod tests {
     #[test]
     fn out_of_range_and_off_ray_are_not_detected() {
         let c = [(ObstacleId(0), wall(25.0, 2.0))];
-        assert!(closest_on_ray(c, Vec2::default(), Heading::NORTH, 20.0, SensorModel::Exact).is_none());
+        assert!(
+            closest_on_ray(c, Vec2::default(), Heading::NORTH, 20.0, SensorModel::Exact).is_none()
+        );
         let c = [(ObstacleId(0), wall(10.0, 2.0))];
         let east = Heading::from_degrees(90.0);
         assert!(closest_on_ray(c, Vec2::default(), east, 20.0, SensorModel::Exact).is_none());

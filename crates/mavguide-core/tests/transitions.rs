@@ -119,7 +119,10 @@ fn t3_4_1_straight_to_target_hold_when_off_target_and_nothing_seen() {
     let mut r = Rig::new();
     // Heading east, target due north: the first step senses, the second transitions.
     let first = r.step((0.0, 0.0), 90.0, (0.0, 200.0), None, None);
-    assert_eq!(first.transition, None, "the chart reacts one step after it senses");
+    assert_eq!(
+        first.transition, None,
+        "the chart reacts one step after it senses"
+    );
     let out = r.step((0.0, 0.0), 90.0, (0.0, 200.0), None, None);
     assert_eq!(out.transition, Some(tr(State::Straight, State::TargetHold)));
 }
@@ -152,7 +155,11 @@ fn t3_4_2_straight_to_max_turn_for_an_obstacle_in_the_direct_path() {
 fn t3_4_2_straight_to_max_turn_for_a_non_parallel_line_of_sight_obstacle() {
     let mut r = Rig::new();
     // Target north-east; a wall crosses the line of sight but not the heading (north).
-    let o = seen(1, wall((5.0, 15.0), (20.0, 5.0), 0.0, 0.0), Vec2::new(0.0, 0.0));
+    let o = seen(
+        1,
+        wall((5.0, 15.0), (20.0, 5.0), 0.0, 0.0),
+        Vec2::new(0.0, 0.0),
+    );
     let (_, t) = r.until_transition(3, (0.0, 0.0), 0.0, (100.0, 100.0), Some(o), None);
     assert_eq!(t, tr(State::Straight, State::MaxTurn));
 }
@@ -162,7 +169,11 @@ fn t3_4_2_line_of_sight_obstacle_entirely_behind_is_ignored() {
     let mut r = Rig::new();
     // Target behind (south); the wall in the line of sight is behind too: no MAX_TURN, the
     // aircraft turns toward the target instead.
-    let o = seen(1, wall((-10.0, -10.0), (10.0, -10.0), 0.0, 0.0), Vec2::new(0.0, 0.0));
+    let o = seen(
+        1,
+        wall((-10.0, -10.0), (10.0, -10.0), 0.0, 0.0),
+        Vec2::new(0.0, 0.0),
+    );
     let (_, t) = r.until_transition(3, (0.0, 0.0), 0.0, (0.0, -200.0), Some(o), None);
     assert_eq!(t, tr(State::Straight, State::TargetHold));
 }
@@ -188,7 +199,11 @@ fn parallel_line_of_sight_wall_without_a_corner_keeps_straight() {
     let mut r = Rig::new();
     // Same wall, but a straight continuation at its north end: Ocurr = -1, stay STRAIGHT even
     // though the target is well off the heading.
-    let o = seen(2, wall((5.0, -10.0), (5.0, 10.0), -90.0, -90.0), Vec2::new(0.0, 0.0));
+    let o = seen(
+        2,
+        wall((5.0, -10.0), (5.0, 10.0), -90.0, -90.0),
+        Vec2::new(0.0, 0.0),
+    );
     for _ in 0..5 {
         let out = r.step((0.0, 0.0), 0.0, (30.0, 40.0), Some(o), None);
         assert_eq!(out.transition, None);
@@ -218,7 +233,11 @@ fn t3_4_4_target_hold_to_straight_when_pointed_at_target() {
 fn t3_4_4_target_hold_to_straight_along_a_parallel_line_of_sight_wall() {
     let mut r = Rig::new();
     into_target_hold(&mut r);
-    let o = seen(2, wall((5.0, -10.0), (5.0, 10.0), -90.0, -90.0), Vec2::new(0.0, 0.0));
+    let o = seen(
+        2,
+        wall((5.0, -10.0), (5.0, 10.0), -90.0, -90.0),
+        Vec2::new(0.0, 0.0),
+    );
     let (_, t) = r.until_transition(3, (0.0, 0.0), 0.0, (30.0, 40.0), Some(o), None);
     assert_eq!(t, tr(State::TargetHold, State::Straight));
 }
@@ -255,22 +274,38 @@ fn t3_4_7_max_turn_to_hold_along_obs_when_nearly_parallel() {
     let out = r.step((0.0, 0.0), 45.0, (0.0, 200.0), None, None);
     assert_eq!(out.transition, None);
     let out = r.step((0.0, 0.0), 55.0, (0.0, 200.0), None, None);
-    assert_eq!(out.transition, None, "senses nearly-parallel now, reacts next step");
+    assert_eq!(
+        out.transition, None,
+        "senses nearly-parallel now, reacts next step"
+    );
     let out = r.step((0.0, 0.0), 55.0, (0.0, 200.0), None, None);
-    assert_eq!(out.transition, Some(tr(State::MaxTurn, State::HoldAlongObs)));
+    assert_eq!(
+        out.transition,
+        Some(tr(State::MaxTurn, State::HoldAlongObs))
+    );
 }
 
 #[test]
 fn t3_4_8_max_turn_to_head_to_corner_for_a_line_of_sight_obstacle_with_outside_corner() {
     let mut r = Rig::new();
     // The same wall, now the south face of a building with outside corners at both ends.
-    let o = seen(7, wall((-15.0, 10.0), (15.0, 10.0), -135.0, 135.0), Vec2::new(0.0, 0.0));
+    let o = seen(
+        7,
+        wall((-15.0, 10.0), (15.0, 10.0), -135.0, 135.0),
+        Vec2::new(0.0, 0.0),
+    );
     into_max_turn(&mut r, o);
     let out = r.step((0.0, 0.0), 0.0, (0.0, 200.0), Some(o), Some(o));
-    assert_eq!(out.transition, Some(tr(State::MaxTurn, State::HeadToCorner)));
+    assert_eq!(
+        out.transition,
+        Some(tr(State::MaxTurn, State::HeadToCorner))
+    );
     // The aimpoint is 5 m out from the east corner along its Voronoi vector (south-east).
     let out = r.step((0.0, 0.0), 0.0, (0.0, 200.0), Some(o), Some(o));
-    assert!(out.yaw_rate_cmd.rps() > 0.0, "turns right toward the east corner");
+    assert!(
+        out.yaw_rate_cmd.rps() > 0.0,
+        "turns right toward the east corner"
+    );
 }
 
 #[test]
@@ -279,7 +314,11 @@ fn max_turn_avoids_turning_toward_an_inside_corner() {
     // A wall ahead, slanted so that endpoint 2 (east) is the nearer heading, but endpoint 2 is
     // an inside corner (Voronoi vector 30 deg off the wall, i.e. 60 deg of free space): turn
     // toward endpoint 1 (west), a left turn, since that needs less than 135 deg.
-    let o = seen(4, wall((-15.0, 12.0), (15.0, 8.0), 180.0, -70.0), Vec2::new(0.0, 0.0));
+    let o = seen(
+        4,
+        wall((-15.0, 12.0), (15.0, 8.0), 180.0, -70.0),
+        Vec2::new(0.0, 0.0),
+    );
     into_max_turn(&mut r, o);
     let out = r.step((0.0, 0.0), 0.0, (0.0, 200.0), Some(o), Some(o));
     assert_eq!(out.yaw_rate_cmd.rps(), -1.25);
@@ -290,7 +329,10 @@ fn into_hold_along_obs(r: &mut Rig) -> Detection {
     into_max_turn(r, o);
     r.step((0.0, 0.0), 60.0, (0.0, 200.0), None, None);
     let out = r.step((0.0, 0.0), 60.0, (0.0, 200.0), None, None);
-    assert_eq!(out.transition, Some(tr(State::MaxTurn, State::HoldAlongObs)));
+    assert_eq!(
+        out.transition,
+        Some(tr(State::MaxTurn, State::HoldAlongObs))
+    );
     o
 }
 
@@ -303,8 +345,15 @@ fn t3_4_9_hold_along_obs_to_straight_when_parallel() {
     assert_eq!(out.yaw_rate_cmd.rps(), 0.6);
     r.step((0.0, 0.0), 89.0, (0.0, 200.0), None, None); // within 0.03 rad
     let out = r.step((0.0, 0.0), 89.0, (0.0, 200.0), None, None);
-    assert_eq!(out.transition, Some(tr(State::HoldAlongObs, State::Straight)));
-    assert_eq!(out.yaw_rate_cmd.rps(), 0.0, "STRAIGHT's entry zeroes the command");
+    assert_eq!(
+        out.transition,
+        Some(tr(State::HoldAlongObs, State::Straight))
+    );
+    assert_eq!(
+        out.yaw_rate_cmd.rps(),
+        0.0,
+        "STRAIGHT's entry zeroes the command"
+    );
 }
 
 #[test]
@@ -314,7 +363,10 @@ fn t3_4_9_hold_along_obs_to_straight_when_obstacle_out_of_range() {
     // Far south of the wall: its 5-point distance exceeds the 20 m range.
     r.step((0.0, -30.0), 60.0, (0.0, 200.0), None, None);
     let out = r.step((0.0, -30.0), 60.0, (0.0, 200.0), None, None);
-    assert_eq!(out.transition, Some(tr(State::HoldAlongObs, State::Straight)));
+    assert_eq!(
+        out.transition,
+        Some(tr(State::HoldAlongObs, State::Straight))
+    );
 }
 
 #[test]
@@ -322,16 +374,27 @@ fn t3_4_10_hold_along_obs_to_max_turn_for_a_new_obstacle_in_the_direct_path() {
     let mut r = Rig::new();
     let paralleled = into_hold_along_obs(&mut r);
     // The same obstacle in the direct path is not new; nor is one with its heading.
-    let twin = seen(8, wall((20.0, 10.0), (50.0, 10.0), 180.0, 180.0), Vec2::new(0.0, 0.0));
+    let twin = seen(
+        8,
+        wall((20.0, 10.0), (50.0, 10.0), 180.0, 180.0),
+        Vec2::new(0.0, 0.0),
+    );
     for path in [paralleled, twin] {
         r.step((0.0, 0.0), 60.0, (0.0, 200.0), None, Some(path));
         let out = r.step((0.0, 0.0), 60.0, (0.0, 200.0), None, Some(path));
         assert_eq!(out.transition, None);
     }
-    let new = seen(9, wall((10.0, 0.0), (10.0, 20.0), 90.0, 90.0), Vec2::new(0.0, 0.0));
+    let new = seen(
+        9,
+        wall((10.0, 0.0), (10.0, 20.0), 90.0, 90.0),
+        Vec2::new(0.0, 0.0),
+    );
     r.step((0.0, 0.0), 60.0, (0.0, 200.0), None, Some(new));
     let out = r.step((0.0, 0.0), 60.0, (0.0, 200.0), None, Some(new));
-    assert_eq!(out.transition, Some(tr(State::HoldAlongObs, State::MaxTurn)));
+    assert_eq!(
+        out.transition,
+        Some(tr(State::HoldAlongObs, State::MaxTurn))
+    );
     assert_eq!(out.processing, Some(ObstacleId(9)));
 }
 
@@ -349,5 +412,8 @@ fn t3_4_11_head_to_corner_to_target_hold_once_out_of_the_line_of_sight() {
     // Past the corner: the line of sight (to (30, 40) from (0, 12)) clears the wall.
     r.step((0.0, 12.0), 0.0, (30.0, 40.0), None, None);
     let out = r.step((0.0, 12.0), 0.0, (30.0, 40.0), None, None);
-    assert_eq!(out.transition, Some(tr(State::HeadToCorner, State::TargetHold)));
+    assert_eq!(
+        out.transition,
+        Some(tr(State::HeadToCorner, State::TargetHold))
+    );
 }

@@ -7,8 +7,11 @@ mod report;
 mod scenario;
 mod trajectory;
 
-pub use report::{RunReport, TransitionReport, CollisionReport};
-pub use scenario::{ScenarioFile, StartSpec, TargetSpec, SensorSpec, GuidanceSpec, VehicleSpec, SimSpec, ScenarioBuild};
+pub use report::{CollisionReport, RunReport, TransitionReport};
+pub use scenario::{
+    GuidanceSpec, ScenarioBuild, ScenarioFile, SensorSpec, SimSpec, StartSpec, TargetSpec,
+    VehicleSpec,
+};
 pub use trajectory::write_trajectory_csv;
 
 use std::path::PathBuf;

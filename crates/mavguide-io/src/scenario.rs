@@ -200,16 +200,25 @@ impl ScenarioFile {
         let position = finite2("start.position", self.start.position.unwrap_or([0.0, 0.0]))?;
         let heading_deg = self.start.heading_deg.unwrap_or(0.0);
         if !heading_deg.is_finite() {
-            return Err(field("start.heading_deg", format!("must be finite, got {heading_deg}")));
+            return Err(field(
+                "start.heading_deg",
+                format!("must be finite, got {heading_deg}"),
+            ));
         }
         let target = match (&self.target.position, &self.target.track) {
             (Some(_), Some(_)) => {
-                return Err(field("target", "give either `position` or `track`, not both".into()))
+                return Err(field(
+                    "target",
+                    "give either `position` or `track`, not both".into(),
+                ))
             }
             (Some(p), None) => TargetTrack::Fixed(finite2("target.position", *p)?),
             (None, Some(track)) => {
                 if track.is_empty() {
-                    return Err(field("target.track", "needs at least one [t_s, east, north] point".into()));
+                    return Err(field(
+                        "target.track",
+                        "needs at least one [t_s, east, north] point".into(),
+                    ));
                 }
                 let mut pts = Vec::with_capacity(track.len());
                 for (i, [t, e, n]) in track.iter().copied().enumerate() {
@@ -220,13 +229,21 @@ impl ScenarioFile {
                 }
                 TargetTrack::Track(pts)
             }
-            (None, None) => return Err(field("target", "no target given (set `position` or `track`, or pass --target)".into())),
+            (None, None) => {
+                return Err(field(
+                    "target",
+                    "no target given (set `position` or `track`, or pass --target)".into(),
+                ))
+            }
         };
         let model = match self.sensor.model.as_deref() {
             None | Some("thesis") => SensorModel::Thesis,
             Some("exact") => SensorModel::Exact,
             Some(other) => {
-                return Err(field("sensor.model", format!("unknown model `{other}`; expected `thesis` or `exact`")))
+                return Err(field(
+                    "sensor.model",
+                    format!("unknown model `{other}`; expected `thesis` or `exact`"),
+                ))
             }
         };
         let sensor = mavguide_sensors::SensorConfig {
@@ -248,7 +265,10 @@ impl ScenarioFile {
                 ))
             }
             Some(other) => {
-                return Err(field("guidance.mode", format!("unknown mode `{other}`; expected `thesis`")))
+                return Err(field(
+                    "guidance.mode",
+                    format!("unknown mode `{other}`; expected `thesis`"),
+                ))
             }
         };
         let vehicle = match self.vehicle.model.as_deref() {
@@ -256,7 +276,10 @@ impl ScenarioFile {
                 let d = KinematicParams::default();
                 VehicleModel::Kinematic(KinematicParams {
                     speed_mps: self.vehicle.speed_mps.unwrap_or(d.speed_mps),
-                    yaw_time_constant_s: self.vehicle.yaw_time_constant_s.unwrap_or(d.yaw_time_constant_s),
+                    yaw_time_constant_s: self
+                        .vehicle
+                        .yaw_time_constant_s
+                        .unwrap_or(d.yaw_time_constant_s),
                     max_yaw_rate_rps: self.vehicle.max_yaw_rate_rps.unwrap_or(d.max_yaw_rate_rps),
                 })
             }
@@ -267,7 +290,10 @@ impl ScenarioFile {
                 ))
             }
             Some(other) => {
-                return Err(field("vehicle.model", format!("unknown model `{other}`; expected `kinematic`")))
+                return Err(field(
+                    "vehicle.model",
+                    format!("unknown model `{other}`; expected `kinematic`"),
+                ))
             }
         };
         let d = SimConfig::default();

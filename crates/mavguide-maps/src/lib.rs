@@ -1,1 +1,364 @@
-//! mavguide-maps
+//! mavguide-maps: map files into a [`World`].
+//!
+//! GeoJSON (RFC 7946) is read as the project's DESIGN.md says: a `FeatureCollection` (a single
+//! `Feature` or a bare geometry is accepted too). `Polygon` and `MultiPolygon` geometries are
+//! buildings (rings may run either way, holes are courtyards), `LineString` and
+//! `MultiLineString` are free-standing walls; every polygon of a MultiPolygon and every line of
+//! a MultiLineString becomes its own [`MapFeature`] with the feature's index and its part index.
+//! Other geometry types are skipped, counted, and reported in one [`Warning`]; a feature with a
+//! `null` geometry is skipped with a warning of its own.
+//!
+//! Coordinates are WGS84 `[lon, lat]` in degrees, projected onto the tangent plane of the WGS84
+//! ellipsoid (geodetic -> ECEF -> ENU) at the centre of the map's lon/lat bounding box, or at
+//! [`MapOptions::origin`]. A top-level foreign member `"frame": "local"` says the coordinates
+//! are already `[east_m, north_m]`; any other `"frame"` value is an error. Any third (altitude)
+//! coordinate is ignored. Maps crossing the antimeridian are not supported.
+//!
+//! Feature indices in errors and warnings are 0-based positions in the file's `features` array
+//! (`feature 1` is the second feature); part and ring indices are 0-based too.
+//!
+//! OpenStreetMap files (`.osm`, `.pbf`) are recognised but not read yet.
+#![deny(missing_docs)]
+
+pub mod projection;
+
+use geojson::{Feature, GeoJson, Geometry, GeometryValue, JsonObject, Position};
+use mavguide_core::Vec2;
+use mavguide_world::{BuildOptions, MapError, MapFeature, MapGeometry, Warning, World};
+use std::path::{Path, PathBuf};
+
+/// How to read a map.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MapOptions {
+    /// Origin of the local frame for WGS84 maps, `(lat_deg, lon_deg)`; `None`: the centre of
+    /// the map's lon/lat bounding box. Ignored for local-frame maps.
+    pub origin: Option<(f64, f64)>,
+    /// Split walls longer than this, metres (see [`BuildOptions::max_segment_m`]).
+    pub max_segment_m: Option<f64>,
+}
+
+/// The frame the map's coordinates were given in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Frame {
+    /// Already local `[east_m, north_m]` (`"frame": "local"`).
+    Local,
+    /// WGS84 `[lon, lat]`, projected about this origin.
+    Wgs84 {
+        /// Latitude of the local origin, degrees.
+        origin_lat_deg: f64,
+        /// Longitude of the local origin, degrees.
+        origin_lon_deg: f64,
+    },
+}
+
+/// A map read from a file.
+#[derive(Clone, Debug)]
+pub struct LoadedMap {
+    /// The validated world.
+    pub world: World,
+    /// Warnings from reading (skipped geometries) and from building (overlapping buildings).
+    pub warnings: Vec<Warning>,
+    /// The frame of the file's coordinates.
+    pub frame: Frame,
+    /// How many geometries were skipped for not being buildings or walls (Points etc.).
+    pub skipped_geometries: usize,
+}
+
+/// Why map text could not be read (no file path: see [`MapFileError`] for that).
+#[derive(thiserror::Error, Debug)]
+pub enum GeoJsonError {
+    /// Not JSON, not GeoJSON, or not a GeoJSON this program can use (e.g. an unknown `"frame"`).
+    /// Malformed JSON carries serde's line and column.
+    #[error("{0}")]
+    Parse(String),
+    /// Well-formed GeoJSON describing an invalid map; names the feature, part and ring.
+    #[error("{0}")]
+    Invalid(#[from] MapError),
+}
+
+/// Why a map file could not be loaded. Every variant's message starts with the path.
+#[derive(thiserror::Error, Debug)]
+pub enum MapFileError {
+    /// The file could not be read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The file is not valid (Geo)JSON.
+    #[error("{}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, with line and column for malformed JSON.
+        message: String,
+    },
+    /// The map is invalid: `"{path}: feature 3, ring 1: ..."`.
+    #[error("{}: {error}", path.display())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The validation error.
+        #[source]
+        error: MapError,
+    },
+    /// The file's format is not supported.
+    #[error("{}: {message}", path.display())]
+    Unsupported {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+}
+
+/// Loads a map file, choosing the format by extension: `.geojson` / `.json` are GeoJSON;
+/// `.osm` / `.pbf` are reported as unsupported (OpenStreetMap import is not implemented yet).
+pub fn load_map(path: &Path, opts: &MapOptions) -> Result<LoadedMap, MapFileError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("geojson") | Some("json") => {
+            let text = std::fs::read_to_string(path).map_err(|source| MapFileError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
+            parse_geojson(&text, opts).map_err(|e| match e {
+                GeoJsonError::Parse(message) => MapFileError::Parse {
+                    path: path.to_path_buf(),
+                    message,
+                },
+                GeoJsonError::Invalid(error) => MapFileError::Invalid {
+                    path: path.to_path_buf(),
+                    error,
+                },
+            })
+        }
+        Some("osm") | Some("pbf") => Err(MapFileError::Unsupported {
+            path: path.to_path_buf(),
+            message: "OpenStreetMap import is not implemented yet".to_string(),
+        }),
+        _ => Err(MapFileError::Unsupported {
+            path: path.to_path_buf(),
+            message: "unrecognised map file type (expected .geojson or .json)".to_string(),
+        }),
+    }
+}
+
+/// One usable geometry part, coordinates as in the file.
+struct RawPart {
+    feature: usize,
+    part: usize,
+    /// Polygon rings, or a single line.
+    rings: Vec<Vec<Position>>,
+    polygon: bool,
+}
+
+/// Parses GeoJSON text into a map (see the crate docs for what is read and how).
+pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJsonError> {
+    let gj: GeoJson = serde_json::from_str(text)
+        .map_err(|e| GeoJsonError::Parse(format!("invalid GeoJSON: {e}")))?;
+    let (geoms, foreign): (Vec<(usize, Option<Geometry>)>, Option<JsonObject>) = match gj {
+        GeoJson::FeatureCollection(fc) => (
+            fc.features
+                .into_iter()
+                .enumerate()
+                .map(|(i, f)| (i, f.geometry))
+                .collect(),
+            fc.foreign_members,
+        ),
+        GeoJson::Feature(Feature {
+            geometry,
+            foreign_members,
+            ..
+        }) => (vec![(0, geometry)], foreign_members),
+        GeoJson::Geometry(g) => {
+            let foreign = g.foreign_members.clone();
+            (vec![(0, Some(g))], foreign)
+        }
+    };
+    let local = match foreign.as_ref().and_then(|m| m.get("frame")) {
+        None => false,
+        Some(serde_json::Value::String(s)) if s == "local" => true,
+        Some(other) => {
+            return Err(GeoJsonError::Parse(format!(
+                "unknown \"frame\" value {other} (the only one recognised is \"local\"; \
+                 leave it out for WGS84 [lon, lat])"
+            )))
+        }
+    };
+
+    let mut warnings = Vec::new();
+    let mut skipped: Vec<&'static str> = Vec::new();
+    let mut parts: Vec<RawPart> = Vec::new();
+    for (feature, geometry) in geoms {
+        let Some(g) = geometry else {
+            warnings.push(Warning {
+                feature: Some(feature),
+                message: "feature has no geometry (skipped)".to_string(),
+            });
+            continue;
+        };
+        match g.value {
+            GeometryValue::Polygon { coordinates } => parts.push(RawPart {
+                feature,
+                part: 0,
+                rings: coordinates,
+                polygon: true,
+            }),
+            GeometryValue::MultiPolygon { coordinates } => parts.extend(
+                coordinates
+                    .into_iter()
+                    .enumerate()
+                    .map(|(part, rings)| RawPart {
+                        feature,
+                        part,
+                        rings,
+                        polygon: true,
+                    }),
+            ),
+            GeometryValue::LineString { coordinates } => parts.push(RawPart {
+                feature,
+                part: 0,
+                rings: vec![coordinates],
+                polygon: false,
+            }),
+            GeometryValue::MultiLineString { coordinates } => parts.extend(
+                coordinates
+                    .into_iter()
+                    .enumerate()
+                    .map(|(part, l)| RawPart {
+                        feature,
+                        part,
+                        rings: vec![l],
+                        polygon: false,
+                    }),
+            ),
+            other => skipped.push(other.type_name()),
+        }
+    }
+    if !skipped.is_empty() {
+        let mut kinds: Vec<(&str, usize)> = Vec::new();
+        for k in &skipped {
+            match kinds.iter_mut().find(|(n, _)| n == k) {
+                Some((_, c)) => *c += 1,
+                None => kinds.push((k, 1)),
+            }
+        }
+        let list: Vec<String> = kinds.iter().map(|(k, c)| format!("{c} {k}")).collect();
+        warnings.push(Warning {
+            feature: None,
+            message: format!(
+                "skipped {} geometr{} that are neither buildings nor walls ({})",
+                skipped.len(),
+                if skipped.len() == 1 { "y" } else { "ies" },
+                list.join(", ")
+            ),
+        });
+    }
+
+    // Check positions, and for WGS84 the ranges, before choosing the origin.
+    let err = |p: &RawPart, ring: usize, problem: String| MapError {
+        feature: Some(p.feature),
+        part: p.part,
+        ring: p.polygon.then_some(ring),
+        problem,
+    };
+    let mut lonlat_box: Option<[f64; 4]> = None; // min lon, min lat, max lon, max lat
+    for p in &parts {
+        for (r, ring) in p.rings.iter().enumerate() {
+            for (k, pos) in ring.iter().enumerate() {
+                if pos.len() < 2 {
+                    return Err(err(
+                        p,
+                        r,
+                        format!("position with fewer than 2 coordinates at vertex {k}"),
+                    )
+                    .into());
+                }
+                if local {
+                    continue;
+                }
+                let (lon, lat) = (pos[0], pos[1]);
+                if !(-180.0..=180.0).contains(&lon) || !(-90.0..=90.0).contains(&lat) {
+                    return Err(err(
+                        p,
+                        r,
+                        format!(
+                            "coordinate [{lon}, {lat}] at vertex {k} is not a WGS84 [lon, lat] \
+                             (longitude must be within [-180, 180], latitude within [-90, 90]; \
+                             add \"frame\": \"local\" for coordinates in metres)"
+                        ),
+                    )
+                    .into());
+                }
+                let b = lonlat_box.get_or_insert([lon, lat, lon, lat]);
+                *b = [b[0].min(lon), b[1].min(lat), b[2].max(lon), b[3].max(lat)];
+            }
+        }
+    }
+    let frame = if local {
+        Frame::Local
+    } else {
+        let (lat0, lon0) = match (opts.origin, lonlat_box) {
+            (Some((lat, lon)), _) => {
+                if !(-90.0..=90.0).contains(&lat) || !(-180.0..=180.0).contains(&lon) {
+                    return Err(GeoJsonError::Parse(format!(
+                        "origin latitude {lat}, longitude {lon} is out of range"
+                    )));
+                }
+                (lat, lon)
+            }
+            (None, Some(b)) => ((b[1] + b[3]) / 2.0, (b[0] + b[2]) / 2.0),
+            (None, None) => (0.0, 0.0), // no coordinates: the world reports an empty map
+        };
+        Frame::Wgs84 {
+            origin_lat_deg: lat0,
+            origin_lon_deg: lon0,
+        }
+    };
+    let to_local = |pos: &Position| match frame {
+        Frame::Local => Vec2::new(pos[0], pos[1]),
+        Frame::Wgs84 {
+            origin_lat_deg,
+            origin_lon_deg,
+        } => projection::geodetic_to_local(pos[1], pos[0], origin_lat_deg, origin_lon_deg),
+    };
+
+    let features: Vec<MapFeature> = parts
+        .iter()
+        .map(|p| {
+            let mut rings = p
+                .rings
+                .iter()
+                .map(|ring| ring.iter().map(to_local).collect::<Vec<Vec2>>());
+            let geometry = if p.polygon {
+                MapGeometry::Polygon(rings.collect())
+            } else {
+                MapGeometry::LineString(rings.next().unwrap_or_default())
+            };
+            MapFeature {
+                index: p.feature,
+                part: p.part,
+                geometry,
+            }
+        })
+        .collect();
+    let (world, build_warnings) = World::build(
+        features,
+        &BuildOptions {
+            max_segment_m: opts.max_segment_m,
+        },
+    )?;
+    warnings.extend(build_warnings);
+    Ok(LoadedMap {
+        world,
+        warnings,
+        frame,
+        skipped_geometries: skipped.len(),
+    })
+}

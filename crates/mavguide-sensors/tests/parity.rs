@@ -33,7 +33,10 @@ fn city() -> World {
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
 }
@@ -51,16 +54,28 @@ fn indexed_sensors_match_a_scan_of_every_obstacle() {
     let mut hits = 0;
     for model in [SensorModel::Thesis, SensorModel::Exact] {
         for range in [10.0, 20.0, 35.0] {
-            let sensors = RangeSensors::new(&world, SensorConfig { range_m: range, model });
+            let sensors = RangeSensors::new(
+                &world,
+                SensorConfig {
+                    range_m: range,
+                    model,
+                },
+            );
             for _ in 0..2000 {
                 let p = Vec2::new(rng.next() * 760.0 - 5.0, rng.next() * 760.0 - 5.0);
                 let h = Heading::from_radians(rng.next() * 6.4 - 3.2);
                 let indexed = sensors.closest_along(p, h);
                 let scanned = closest_on_ray(all.iter().copied(), p, h, range, model);
-                assert_eq!(indexed, scanned, "at {p:?} heading {h:?} range {range} {model:?}");
+                assert_eq!(
+                    indexed, scanned,
+                    "at {p:?} heading {h:?} range {range} {model:?}"
+                );
                 hits += indexed.is_some() as usize;
             }
         }
     }
-    assert!(hits > 1000, "the queries should hit walls often, got {hits}");
+    assert!(
+        hits > 1000,
+        "the queries should hit walls often, got {hits}"
+    );
 }

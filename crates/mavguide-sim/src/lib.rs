@@ -205,7 +205,10 @@ pub fn validate(world: &World, scenario: &Scenario) -> Result<(), ScenarioError>
         if v.is_finite() && v > 0.0 {
             Ok(())
         } else {
-            Err(err(field, format!("must be a positive finite number, got {v}")))
+            Err(err(
+                field,
+                format!("must be a positive finite number, got {v}"),
+            ))
         }
     };
     positive("sim.dt_s", s.sim.dt_s)?;
@@ -220,7 +223,10 @@ pub fn validate(world: &World, scenario: &Scenario) -> Result<(), ScenarioError>
             positive("vehicle.speed_mps", k.speed_mps)?;
             positive("vehicle.max_yaw_rate_rps", k.max_yaw_rate_rps)?;
             if !(k.yaw_time_constant_s.is_finite() && k.yaw_time_constant_s >= 0.0) {
-                return Err(err("vehicle.yaw_time_constant_s", "must be finite and >= 0"));
+                return Err(err(
+                    "vehicle.yaw_time_constant_s",
+                    "must be finite and >= 0",
+                ));
             }
         }
     }
@@ -229,13 +235,21 @@ pub fn validate(world: &World, scenario: &Scenario) -> Result<(), ScenarioError>
     for name in ThesisParams::NAMES {
         let v = *p.field_mut(name).expect("listed name");
         if !v.is_finite() || v < 0.0 {
-            return Err(err("guidance", format!("{name} must be finite and >= 0, got {v}")));
+            return Err(err(
+                "guidance",
+                format!("{name} must be finite and >= 0, got {v}"),
+            ));
         }
     }
     if !s.start.position.is_finite() || !s.start.heading.radians().is_finite() {
         return Err(err("start", "position and heading must be finite"));
     }
-    check_free(world, "start.position", s.start.position, s.sim.collision_radius_m)?;
+    check_free(
+        world,
+        "start.position",
+        s.start.position,
+        s.sim.collision_radius_m,
+    )?;
     for (i, p) in s.target.points().enumerate() {
         if !p.is_finite() {
             return Err(err("target", format!("point {i} is not finite")));
@@ -246,7 +260,12 @@ pub fn validate(world: &World, scenario: &Scenario) -> Result<(), ScenarioError>
     Ok(())
 }
 
-fn check_free(world: &World, field: &'static str, p: Vec2, clearance: f64) -> Result<(), ScenarioError> {
+fn check_free(
+    world: &World,
+    field: &'static str,
+    p: Vec2,
+    clearance: f64,
+) -> Result<(), ScenarioError> {
     if let Some(feature) = world.contains(p) {
         return Err(err(
             field,

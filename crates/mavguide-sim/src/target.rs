@@ -52,16 +52,24 @@ impl TargetTrack {
             if pts.is_empty() {
                 return Err(err("target.track", "needs at least one point"));
             }
+            if let Some((i, _)) = pts.iter().enumerate().find(|(_, (t, _))| !t.is_finite()) {
+                return Err(err(
+                    "target.track",
+                    format!("point {i} has a non-finite time"),
+                ));
+            }
             for (i, w) in pts.windows(2).enumerate() {
-                if !(w[1].0 > w[0].0) {
+                if w[1].0 <= w[0].0 {
                     return Err(err(
                         "target.track",
-                        format!("times must increase: point {} at {} s follows {} s", i + 1, w[1].0, w[0].0),
+                        format!(
+                            "times must increase: point {} at {} s follows {} s",
+                            i + 1,
+                            w[1].0,
+                            w[0].0
+                        ),
                     ));
                 }
-            }
-            if let Some((i, _)) = pts.iter().enumerate().find(|(_, (t, _))| !t.is_finite()) {
-                return Err(err("target.track", format!("point {i} has a non-finite time")));
             }
         }
         Ok(())

@@ -25,13 +25,25 @@ pub struct Pose {
 }
 
 /// Extra quantities a full aircraft model reports (altitude, attitude, controls), for logs and
-/// plots. A kinematic model has none.
+/// plots. A kinematic model has none. Angles in radians, as everywhere inside mavguide.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Telemetry {
     /// Altitude above ground, metres.
     pub altitude_m: Option<f64>,
-    /// Bank angle, radians, positive = right wing down.
+    /// Airspeed, m/s.
+    pub airspeed_mps: Option<f64>,
+    /// Bank (roll) angle, radians, positive = right wing down.
     pub bank_rad: Option<f64>,
+    /// Pitch angle, radians, positive = nose up.
+    pub pitch_rad: Option<f64>,
+    /// Angle of attack, radians.
+    pub alpha_rad: Option<f64>,
+    /// Elevator deflection, radians, positive = trailing edge down.
+    pub elevator_rad: Option<f64>,
+    /// Rudder deflection, radians.
+    pub rudder_rad: Option<f64>,
+    /// Throttle setting, 0 to 1.
+    pub throttle: Option<f64>,
 }
 
 /// An aircraft model the simulator can fly.
@@ -111,7 +123,10 @@ impl Vehicle for Kinematic {
         let r0 = self.yaw_rate;
         let (r1, mean) = if tau > 0.0 {
             let decay = (-dt_s / tau).exp();
-            (cmd + (r0 - cmd) * decay, cmd + (r0 - cmd) * tau / dt_s * (1.0 - decay))
+            (
+                cmd + (r0 - cmd) * decay,
+                cmd + (r0 - cmd) * tau / dt_s * (1.0 - decay),
+            )
         } else {
             (cmd, cmd)
         };

@@ -12,7 +12,7 @@ use crate::index::WallIndex;
 use crate::validate::{check_line, check_polygon, clean_chain, Chain};
 use crate::voronoi::{free_on_right, line_voronoi, ring_voronoi, split_chain};
 use crate::{
-    Bounds, Building, BuildOptions, MapError, MapFeature, MapGeometry, MapStats, Warning, World,
+    Bounds, BuildOptions, Building, MapError, MapFeature, MapGeometry, MapStats, Warning, World,
 };
 
 enum Kind {
@@ -48,7 +48,7 @@ pub(crate) fn build(
     opts: &BuildOptions,
 ) -> Result<(World, Vec<Warning>), MapError> {
     if let Some(m) = opts.max_segment_m {
-        if !(m.is_finite() && m > 0.0) {
+        if !m.is_finite() || m <= 0.0 {
             return Err(MapError::whole_map(format!(
                 "maximum segment length must be a positive number of metres (got {m})"
             )));

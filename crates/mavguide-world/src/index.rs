@@ -32,7 +32,7 @@ impl WallIndex {
     /// Ids, ascending, of the obstacles whose bounding box meets the square of half-side
     /// `radius` about `center`.
     pub(crate) fn candidates(&self, center: Vec2, radius: f64) -> Vec<u32> {
-        if !(radius >= 0.0) || !center.is_finite() {
+        if radius.is_nan() || radius < 0.0 || !center.is_finite() {
             return Vec::new();
         }
         let r = Vec2::new(radius, radius);
@@ -79,7 +79,7 @@ impl WallIndex {
         p1: Vec2,
         max_dist: f64,
     ) -> Option<(ObstacleId, f64)> {
-        if !(max_dist >= 0.0) || !p0.is_finite() || !p1.is_finite() {
+        if max_dist.is_nan() || max_dist < 0.0 || !p0.is_finite() || !p1.is_finite() {
             return None;
         }
         let lo = Vec2::new(p0.east.min(p1.east), p0.north.min(p1.north));
@@ -90,8 +90,7 @@ impl WallIndex {
         for e in self.tree.locate_in_envelope_intersecting(&env) {
             let o = &obstacles[e.data as usize];
             let d = segment_segment_distance(p0, p1, o.a, o.b);
-            if d <= max_dist && best.is_none_or(|(bid, bd)| d < bd || (d == bd && e.data < bid))
-            {
+            if d <= max_dist && best.is_none_or(|(bid, bd)| d < bd || (d == bd && e.data < bid)) {
                 best = Some((e.data, d));
             }
         }

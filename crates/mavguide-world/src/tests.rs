@@ -79,7 +79,10 @@ fn square_voronoi_is_diagonal_outward_either_orientation() {
             let (o, next) = (w.obstacles()[k], w.obstacles()[(k + 1) % 4]);
             assert_eq!(o.b, next.a);
             assert_eq!(o.voronoi_b, next.voronoi_a);
-            assert_eq!(o.corner(End::A, 2.0 * PI / 3.0, 4.0 * PI / 3.0), Corner::Outside);
+            assert_eq!(
+                o.corner(End::A, 2.0 * PI / 3.0, 4.0 * PI / 3.0),
+                Corner::Outside
+            );
         }
         let s = w.stats();
         assert_eq!((s.outside_corners, s.inside_corners), (4, 0));
@@ -157,9 +160,16 @@ fn free_standing_wall_voronoi() {
     )]);
     let o = w.obstacles();
     assert_eq!(o.len(), 3);
-    assert!(close_deg(o[0].voronoi_a, -90.0), "start points west, along the extension");
+    assert!(
+        close_deg(o[0].voronoi_a, -90.0),
+        "start points west, along the extension"
+    );
     // Bend: reflex side is south-east.
-    assert!(close_deg(o[0].voronoi_b, 135.0), "{}", o[0].voronoi_b.degrees());
+    assert!(
+        close_deg(o[0].voronoi_b, 135.0),
+        "{}",
+        o[0].voronoi_b.degrees()
+    );
     assert_eq!(o[0].voronoi_b, o[1].voronoi_a);
     // Straight continuation heading north: left normal = west.
     assert!(close_deg(o[1].voronoi_b, -90.0));
@@ -186,7 +196,13 @@ fn stats_and_splitting_on_a_known_map() {
     assert_eq!(s.min_segment_m, 10.0);
     assert_eq!(s.max_segment_m, 30.0);
     assert!((s.mean_segment_m - (40.0 + 120.0 + 40.0 + 25.0) / 13.0).abs() < 1e-12);
-    assert_eq!(s.bounds, Bounds { min: v(0.0, 0.0), max: v(50.0, 50.0) });
+    assert_eq!(
+        s.bounds,
+        Bounds {
+            min: v(0.0, 0.0),
+            max: v(50.0, 50.0)
+        }
+    );
     assert_eq!(w.bounds(), s.bounds);
     assert_eq!((s.inside_corners, s.outside_corners), (4, 4 + 4 + 2));
 
@@ -204,7 +220,10 @@ fn stats_and_splitting_on_a_known_map() {
     assert!((s.min_segment_m - 5.0).abs() < 1e-12);
     // Split vertices are straight: neither inside nor outside, so the corner counts stand.
     assert_eq!((s.inside_corners, s.outside_corners), (4, 10));
-    assert!(close_deg(w.obstacles()[0].voronoi_b, 180.0), "mid-wall normal points south");
+    assert!(
+        close_deg(w.obstacles()[0].voronoi_b, 180.0),
+        "mid-wall normal points south"
+    );
     // Bad option.
     let e = World::build(
         vec![poly(0, vec![square(0.0, 0.0, 10.0)])],
@@ -220,13 +239,22 @@ fn stats_and_splitting_on_a_known_map() {
 fn validation_errors_name_the_feature() {
     let ok = || poly(0, vec![square(100.0, 100.0, 10.0)]);
     // NaN.
-    let e = build_err(vec![ok(), poly(1, vec![vec![(0.0, 0.0), (f64::NAN, 1.0), (1.0, 1.0)]])]);
+    let e = build_err(vec![
+        ok(),
+        poly(1, vec![vec![(0.0, 0.0), (f64::NAN, 1.0), (1.0, 1.0)]]),
+    ]);
     assert_eq!((e.feature, e.ring), (Some(1), Some(0)));
     assert!(e.problem.contains("non-finite"), "{e}");
     let e = build_err(vec![line(3, vec![(0.0, 0.0), (f64::INFINITY, 1.0)])]);
     assert_eq!(e.feature, Some(3));
     // Fewer than 3 distinct points (the duplicates and the closing point are dropped).
-    let e = build_err(vec![ok(), poly(1, vec![vec![(0.0, 0.0), (1.0, 0.0), (1.0, 0.0), (0.0, 0.0)]])]);
+    let e = build_err(vec![
+        ok(),
+        poly(
+            1,
+            vec![vec![(0.0, 0.0), (1.0, 0.0), (1.0, 0.0), (0.0, 0.0)]],
+        ),
+    ]);
     assert_eq!(e.feature, Some(1));
     assert!(e.problem.contains("fewer than 3"), "{e}");
     assert!(e.to_string().starts_with("feature 1, ring 0: "), "{e}");
@@ -237,7 +265,16 @@ fn validation_errors_name_the_feature() {
     // Zero-length edge.
     let e = build_err(vec![
         ok(),
-        poly(1, vec![vec![(0.0, 0.0), (10.0, 0.0), (10.0, 0.0004), (10.0, 10.0), (0.0, 10.0)]]),
+        poly(
+            1,
+            vec![vec![
+                (0.0, 0.0),
+                (10.0, 0.0),
+                (10.0, 0.0004),
+                (10.0, 10.0),
+                (0.0, 10.0),
+            ]],
+        ),
     ]);
     assert_eq!(e.feature, Some(1));
     assert!(e.problem.contains("zero-length edge"), "{e}");
@@ -245,7 +282,10 @@ fn validation_errors_name_the_feature() {
     let e = build_err(vec![
         ok(),
         ok(),
-        poly(2, vec![vec![(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)]]),
+        poly(
+            2,
+            vec![vec![(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)]],
+        ),
     ]);
     assert_eq!((e.feature, e.ring), (Some(2), Some(0)));
     assert_eq!(
@@ -255,31 +295,56 @@ fn validation_errors_name_the_feature() {
     // A spike folding back onto itself.
     let e = build_err(vec![poly(
         0,
-        vec![vec![(0.0, 0.0), (10.0, 0.0), (20.0, 0.0), (10.0, 0.0), (10.0, 10.0)]],
+        vec![vec![
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (20.0, 0.0),
+            (10.0, 0.0),
+            (10.0, 10.0),
+        ]],
     )]);
     assert!(e.problem.contains("self-intersecting"), "{e}");
     // Collinear "ring".
-    let e = build_err(vec![poly(0, vec![vec![(0.0, 0.0), (10.0, 0.0), (20.0, 0.0)]])]);
+    let e = build_err(vec![poly(
+        0,
+        vec![vec![(0.0, 0.0), (10.0, 0.0), (20.0, 0.0)]],
+    )]);
     assert_eq!(e.feature, Some(0));
     // A ring touching itself at a vertex.
     let e = build_err(vec![poly(
         4,
-        vec![vec![(0.0, 0.0), (10.0, 0.0), (5.0, 5.0), (10.0, 10.0), (0.0, 10.0), (5.0, 5.0)]],
+        vec![vec![
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (5.0, 5.0),
+            (10.0, 10.0),
+            (0.0, 10.0),
+            (5.0, 5.0),
+        ]],
     )]);
     assert_eq!(e.feature, Some(4));
     assert!(e.problem.contains("self-intersecting"), "{e}");
     // Hole outside its outer ring.
-    let e = build_err(vec![poly(5, vec![square(0.0, 0.0, 10.0), square(20.0, 0.0, 5.0)])]);
+    let e = build_err(vec![poly(
+        5,
+        vec![square(0.0, 0.0, 10.0), square(20.0, 0.0, 5.0)],
+    )]);
     assert_eq!((e.feature, e.ring), (Some(5), Some(1)));
     assert!(e.problem.contains("not inside"), "{e}");
     // Hole crossing its outer ring.
-    let e = build_err(vec![poly(5, vec![square(0.0, 0.0, 10.0), square(5.0, 5.0, 10.0)])]);
+    let e = build_err(vec![poly(
+        5,
+        vec![square(0.0, 0.0, 10.0), square(5.0, 5.0, 10.0)],
+    )]);
     assert_eq!((e.feature, e.ring), (Some(5), Some(1)));
     // Multipolygon part is named.
     let mut f = poly(6, vec![vec![(0.0, 0.0), (1.0, 0.0)]]);
     f.part = 2;
     let e = build_err(vec![f]);
-    assert_eq!(e.to_string(), "feature 6, part 2, ring 0: ring has fewer than 3 distinct points (2)");
+    assert_eq!(
+        e.to_string(),
+        "feature 6, part 2, ring 0: ring has fewer than 3 distinct points (2)"
+    );
     // Empty map.
     let e = build_err(vec![]);
     assert_eq!(e.feature, None);
@@ -303,7 +368,9 @@ fn overlapping_buildings_warn_touching_ones_do_not() {
     assert_eq!(warn.len(), 1, "{warn:?}");
     assert_eq!(warn[0].feature, Some(1));
     assert!(warn[0].message.contains("feature 1") && warn[0].message.contains("feature 2"));
-    assert!(warn[0].to_string().starts_with("feature 1: buildings overlap"));
+    assert!(warn[0]
+        .to_string()
+        .starts_with("feature 1: buildings overlap"));
     // One building wholly inside another also warns.
     let (_, warn) = build(vec![
         poly(0, vec![square(0.0, 0.0, 30.0)]),
@@ -334,19 +401,30 @@ fn random_city(rng: &mut Lcg) -> World {
     let mut features = Vec::new();
     for i in 0..12 {
         for j in 0..12 {
-            let (e, n) = (i as f64 * 40.0 + rng.next() * 10.0, j as f64 * 40.0 + rng.next() * 10.0);
+            let (e, n) = (
+                i as f64 * 40.0 + rng.next() * 10.0,
+                j as f64 * 40.0 + rng.next() * 10.0,
+            );
             let s = 5.0 + rng.next() * 20.0;
             let idx = features.len();
             if (i + j) % 7 == 3 {
-                features.push(line(idx, vec![(e, n), (e + s, n + rng.next() * 5.0), (e + s, n + s)]));
+                features.push(line(
+                    idx,
+                    vec![(e, n), (e + s, n + rng.next() * 5.0), (e + s, n + s)],
+                ));
             } else {
                 features.push(poly(idx, vec![square(e, n, s)]));
             }
         }
     }
-    World::build(features, &BuildOptions { max_segment_m: Some(8.0) })
-        .unwrap()
-        .0
+    World::build(
+        features,
+        &BuildOptions {
+            max_segment_m: Some(8.0),
+        },
+    )
+    .unwrap()
+    .0
 }
 
 #[test]
@@ -372,7 +450,10 @@ fn spatial_index_agrees_with_brute_force() {
         assert!(cands.windows(2).all(|x| x[0] < x[1]));
         for (i, o) in obs.iter().enumerate() {
             if point_segment_distance(p, o.a, o.b) <= r {
-                assert!(cands.binary_search(&(i as u32)).is_ok(), "missing {i} at {p:?} r {r}");
+                assert!(
+                    cands.binary_search(&(i as u32)).is_ok(),
+                    "missing {i} at {p:?} r {r}"
+                );
             }
         }
         for (id, o) in w.candidates_within(p, r) {
@@ -388,7 +469,11 @@ fn spatial_index_agrees_with_brute_force() {
                 brute = Some((ObstacleId(i as u32), d));
             }
         }
-        assert_eq!(w.closest_wall_to_segment(p, q, max), brute, "{p:?}-{q:?} within {max}");
+        assert_eq!(
+            w.closest_wall_to_segment(p, q, max),
+            brute,
+            "{p:?}-{q:?} within {max}"
+        );
     }
 }
 

@@ -20,6 +20,9 @@ pub const MAX_COORD_M: f64 = 1e8;
 /// Rings with less area than this are errors (degenerate), square metres.
 pub const MIN_RING_AREA_M2: f64 = 1e-6;
 
+/// An edge of a polygon ring in an R-tree, tagged (ring, edge index).
+type RingEdge = GeomWithData<Line<[f64; 2]>, (usize, usize)>;
+
 /// A chain of distinct points, with each point's index in the source.
 #[derive(Clone, Debug)]
 pub(crate) struct Chain {
@@ -144,7 +147,11 @@ pub(crate) fn check_polygon(rings: &[Chain]) -> Result<(), (usize, String)> {
     for (r, ring) in rings.iter().enumerate() {
         let n = ring.pts.len();
         for k in 0..n {
-            let (p, v, q) = (ring.pts[(k + n - 1) % n], ring.pts[k], ring.pts[(k + 1) % n]);
+            let (p, v, q) = (
+                ring.pts[(k + n - 1) % n],
+                ring.pts[k],
+                ring.pts[(k + 1) % n],
+            );
             if folds_back(p, v, q) {
                 return Err((
                     r,
@@ -161,7 +168,7 @@ pub(crate) fn check_polygon(rings: &[Chain]) -> Result<(), (usize, String)> {
     }
 
     // (ring, edge index in the cleaned ring)
-    let mut edges: Vec<GeomWithData<Line<[f64; 2]>, (usize, usize)>> = Vec::new();
+    let mut edges: Vec<RingEdge> = Vec::new();
     for (r, ring) in rings.iter().enumerate() {
         let n = ring.pts.len();
         for k in 0..n {
@@ -224,7 +231,7 @@ pub(crate) fn check_polygon(rings: &[Chain]) -> Result<(), (usize, String)> {
 
     for (r, ring) in rings.iter().enumerate() {
         let area = signed_area(&ring.pts);
-        if !(area.abs() >= MIN_RING_AREA_M2) {
+        if area.is_nan() || area.abs() < MIN_RING_AREA_M2 {
             return Err((r, format!("degenerate ring (zero area: {area:.1e} m2)")));
         }
     }

@@ -48,7 +48,7 @@ pub(crate) fn ring_voronoi(pts: &[Vec2], free_on_right: bool) -> Result<Vec<Head
         let (p, v, q) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
         let s = normal(v - p, free_on_right) + normal(q - v, free_on_right);
         let len = s.norm();
-        if !(len >= 1e-9) {
+        if len.is_nan() || len < 1e-9 {
             return Err(k);
         }
         out.push(Heading::of(s));

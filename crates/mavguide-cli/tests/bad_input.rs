@@ -1,0 +1,268 @@
+//! Bad input exits 2 with a message naming the file and the problem, and never panics.
+
+use assert_cmd::Command;
+use std::path::{Path, PathBuf};
+
+fn examples() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+/// Runs mavguide, expects exit 2, returns stderr.
+fn fails_with_2(args: &[&str]) -> String {
+    let out = Command::cargo_bin("mavguide")
+        .unwrap()
+        .args(args)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "mavguide {args:?}: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    stderr
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn local_map(features: &str) -> String {
+    format!(r#"{{"type": "FeatureCollection", "frame": "local", "features": [{features}]}}"#)
+}
+
+fn polygon(ring: &str) -> String {
+    format!(
+        r#"{{"type": "Feature", "properties": {{}}, "geometry": {{"type": "Polygon", "coordinates": [{ring}]}}}}"#
+    )
+}
+
+const GOOD: &str = "[[0,50],[10,50],[10,60],[0,60],[0,50]]";
+
+fn check_map(features: &str) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write(dir.path(), "bad.geojson", &local_map(features));
+    let stderr = fails_with_2(&["check", map.to_str().unwrap()]);
+    assert!(stderr.contains("bad.geojson"), "names the file: {stderr}");
+    stderr
+}
+
+#[test]
+fn huge_coordinate_names_the_feature() {
+    let e = check_map(&format!("{},{}", polygon(GOOD), polygon("[[0,0],[1e300,0],[1,1],[0,0]]")));
+    assert!(e.contains("feature 1"), "{e}");
+}
+
+#[test]
+fn infinite_coordinate_names_its_place_in_the_file() {
+    // JSON has no NaN or infinity; a number too large for a double is where they can come in.
+    let e = check_map(&format!("{},{}", polygon(GOOD), polygon("[[0,0],[1e999,0],[1,1],[0,0]]")));
+    assert!(e.contains("out of range") && e.contains("line 1 column"), "{e}");
+}
+
+#[test]
+fn ring_with_too_few_points() {
+    let e = check_map(&polygon("[[0,0],[1,0],[0,0]]"));
+    assert!(e.contains("feature 0"), "{e}");
+    assert!(e.contains('3'), "{e}");
+}
+
+#[test]
+fn zero_length_edge() {
+    let e = check_map(&polygon("[[0,0],[10,0],[10,0.0001],[10,10],[0,10],[0,0]]"));
+    assert!(e.contains("feature 0"), "{e}");
+    assert!(e.contains("zero-length"), "{e}");
+}
+
+#[test]
+fn self_intersecting_ring() {
+    let e = check_map(&polygon("[[0,0],[10,10],[10,0],[0,10],[0,0]]"));
+    assert!(e.contains("feature 0"), "{e}");
+    assert!(e.contains("self-intersect"), "{e}");
+}
+
+#[test]
+fn empty_map() {
+    let e = check_map("");
+    assert!(
+        e.to_lowercase().contains("empty") || e.contains("no "),
+        "{e}"
+    );
+}
+
+#[test]
+fn broken_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write(
+        dir.path(),
+        "broken.geojson",
+        "{\"type\": \"FeatureCollection\", \"features\": [",
+    );
+    let e = fails_with_2(&["check", map.to_str().unwrap()]);
+    assert!(e.contains("broken.geojson"), "{e}");
+}
+
+#[test]
+fn missing_map_file() {
+    let e = fails_with_2(&["check", "/no/such/map.geojson"]);
+    assert!(e.contains("/no/such/map.geojson"), "{e}");
+}
+
+#[test]
+fn overlapping_buildings_are_a_warning_not_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write(
+        dir.path(),
+        "overlap.geojson",
+        &local_map(&format!(
+            "{},{}",
+            polygon(GOOD),
+            polygon("[[5,55],[15,55],[15,65],[5,65],[5,55]]")
+        )),
+    );
+    let out = Command::cargo_bin("mavguide")
+        .unwrap()
+        .args(["check", map.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("warning"), "{stderr}");
+    assert!(stderr.contains("overlap"), "{stderr}");
+}
+
+#[test]
+fn unknown_scenario_field_is_an_error_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        examples().join("single-building.geojson"),
+        dir.path().join("m.geojson"),
+    )
+    .unwrap();
+    let s = write(
+        dir.path(),
+        "s.toml",
+        "map = \"m.geojson\"\n[target]\nposition = [0.0, 200.0]\n[sim]\ndt_s = 0.01\nmax_tiem_s = 3\n",
+    );
+    let e = fails_with_2(&["run", s.to_str().unwrap()]);
+    assert!(e.contains("s.toml"), "{e}");
+    assert!(e.contains("max_tiem_s"), "{e}");
+    let s = write(
+        dir.path(),
+        "g.toml",
+        "map = \"m.geojson\"\n[target]\nposition = [0.0, 200.0]\n[guidance]\nturn_gain = 2.0\n",
+    );
+    let e = fails_with_2(&["run", s.to_str().unwrap()]);
+    assert!(e.contains("turn_gain"), "{e}");
+}
+
+#[test]
+fn nan_in_a_scenario_names_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        examples().join("single-building.geojson"),
+        dir.path().join("m.geojson"),
+    )
+    .unwrap();
+    let s = write(
+        dir.path(),
+        "s.toml",
+        "map = \"m.geojson\"\n[start]\nheading_deg = nan\n[target]\nposition = [0.0, 200.0]\n",
+    );
+    let e = fails_with_2(&["run", s.to_str().unwrap()]);
+    assert!(e.contains("start.heading_deg"), "{e}");
+    let s = write(
+        dir.path(),
+        "r.toml",
+        "map = \"m.geojson\"\n[target]\nposition = [0.0, 200.0]\n[sensor]\nrange_m = -3.0\n",
+    );
+    let e = fails_with_2(&["run", s.to_str().unwrap()]);
+    assert!(e.contains("sensor.range_m"), "{e}");
+}
+
+#[test]
+fn start_inside_a_building_names_the_building() {
+    let map = examples().join("single-building.geojson");
+    let e = fails_with_2(&[
+        "run",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "10,100",
+        "--target",
+        "0,200",
+    ]);
+    assert!(e.contains("start"), "{e}");
+    assert!(e.contains("inside building feature 0"), "{e}");
+}
+
+#[test]
+fn target_inside_a_building_is_an_error() {
+    let map = examples().join("single-building.geojson");
+    let e = fails_with_2(&["run", "--map", map.to_str().unwrap(), "--target", "10,100"]);
+    assert!(e.contains("target"), "{e}");
+}
+
+#[test]
+fn unknown_option_and_bad_numbers_are_usage_errors() {
+    let e = fails_with_2(&["run", "--frobnicate"]);
+    assert!(e.contains("--frobnicate"), "{e}");
+    let map = examples().join("single-building.geojson");
+    let e = fails_with_2(&[
+        "run",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "nan,0",
+        "--target",
+        "0,200",
+    ]);
+    assert!(e.contains("nan"), "{e}");
+    let e = fails_with_2(&[
+        "run",
+        "--map",
+        map.to_str().unwrap(),
+        "--vehicle",
+        "jet",
+        "--target",
+        "0,200",
+    ]);
+    assert!(e.contains("jet"), "{e}");
+}
+
+#[test]
+fn unimplemented_models_are_reported_not_faked() {
+    let map = examples().join("single-building.geojson");
+    let e = fails_with_2(&[
+        "run",
+        "--map",
+        map.to_str().unwrap(),
+        "--target",
+        "0,200",
+        "--vehicle",
+        "mav6dof",
+    ]);
+    assert!(
+        e.contains("mav6dof") && e.contains("not implemented"),
+        "{e}"
+    );
+    let e = fails_with_2(&[
+        "run",
+        "--map",
+        map.to_str().unwrap(),
+        "--target",
+        "0,200",
+        "--guidance",
+        "enhanced",
+    ]);
+    assert!(
+        e.contains("enhanced") && e.contains("not implemented"),
+        "{e}"
+    );
+}
+
+#[test]
+fn missing_target_is_an_error() {
+    let map = examples().join("single-building.geojson");
+    let e = fails_with_2(&["run", "--map", map.to_str().unwrap()]);
+    assert!(e.contains("target"), "{e}");
+}

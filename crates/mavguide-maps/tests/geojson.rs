@@ -1,0 +1,203 @@
+use mavguide_core::Vec2;
+use mavguide_maps::{load_map, parse_geojson, Frame, GeoJsonError, MapFileError, MapOptions};
+use std::path::PathBuf;
+
+fn write(name: &str, text: &str) -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const LOCAL: &str = r#"{
+  "type": "FeatureCollection",
+  "frame": "local",
+  "features": [
+    { "type": "Feature", "properties": {},
+      "geometry": { "type": "Polygon", "coordinates": [
+        [[0,0],[30,0],[30,30],[0,30],[0,0]],
+        [[10,10],[10,20],[20,20],[20,10],[10,10]] ] } },
+    { "type": "Feature", "properties": {},
+      "geometry": { "type": "MultiPolygon", "coordinates": [
+        [[[50,0],[60,0],[60,10],[50,10]]],
+        [[[70,0],[80,0],[80,10],[70,10]]] ] } },
+    { "type": "Feature", "properties": {},
+      "geometry": { "type": "LineString", "coordinates": [[0,50],[40,50],[40,60]] } },
+    { "type": "Feature", "properties": {},
+      "geometry": { "type": "Point", "coordinates": [5,5] } },
+    { "type": "Feature", "properties": {}, "geometry": null }
+  ]
+}"#;
+
+#[test]
+fn local_frame_file() {
+    let path = write("local.geojson", LOCAL);
+    let m = load_map(&path, &MapOptions::default()).unwrap();
+    assert_eq!(m.frame, Frame::Local);
+    assert_eq!(m.skipped_geometries, 1);
+    let s = m.world.stats();
+    assert_eq!((s.buildings, s.walls, s.rings, s.holes), (3, 1, 4, 1));
+    assert_eq!(s.obstacles, 8 + 4 + 4 + 2);
+    // Feature indices come from the file.
+    let w = &m.world;
+    assert_eq!(w.contains(Vec2::new(5.0, 5.0)), Some(0));
+    assert_eq!(w.contains(Vec2::new(15.0, 15.0)), None);
+    assert_eq!(w.contains(Vec2::new(75.0, 5.0)), Some(1));
+    let last = mavguide_core::ObstacleId(s.obstacles as u32 - 1);
+    assert_eq!(w.obstacle_feature(last), 2);
+    assert_eq!(w.obstacle(last).b, Vec2::new(40.0, 60.0));
+    // One warning for the point, one for the null geometry.
+    assert_eq!(m.warnings.len(), 2, "{:?}", m.warnings);
+    assert!(m.warnings.iter().any(|w| w.feature.is_none()
+        && w.message.contains("skipped 1 geometry")
+        && w.message.contains("Point")));
+    assert!(m.warnings.iter().any(|w| w.feature == Some(4)));
+}
+
+#[test]
+fn max_segment_is_passed_on() {
+    let m = parse_geojson(
+        LOCAL,
+        &MapOptions {
+            origin: None,
+            max_segment_m: Some(5.0),
+        },
+    )
+    .unwrap();
+    assert!(m.world.stats().max_segment_m <= 5.0 + 1e-9);
+}
+
+#[test]
+fn wgs84_file_is_projected_about_its_centre_or_the_origin() {
+    let text = r#"{ "type": "FeatureCollection", "features": [
+      { "type": "Feature", "properties": {}, "geometry": { "type": "Polygon", "coordinates": [
+        [[-71.101, 42.369], [-71.099, 42.369], [-71.099, 42.371], [-71.101, 42.371]] ] } } ] }"#;
+    let path = write("wgs.json", text);
+    let m = load_map(&path, &MapOptions::default()).unwrap();
+    match m.frame {
+        Frame::Wgs84 {
+            origin_lat_deg,
+            origin_lon_deg,
+        } => {
+            assert!((origin_lat_deg - 42.37).abs() < 1e-9);
+            assert!((origin_lon_deg + 71.1).abs() < 1e-9);
+        }
+        Frame::Local => panic!("expected WGS84"),
+    }
+    let b = m.world.bounds();
+    // 0.002 deg of latitude ~ 222 m, 0.002 deg of longitude ~ 164.7 m at 42.37 N.
+    let size = b.max - b.min;
+    assert!((size.north - 222.2).abs() < 0.5, "{size:?}");
+    assert!((size.east - 164.7).abs() < 0.5, "{size:?}");
+    let c = (b.min + b.max) * 0.5;
+    assert!(c.east.abs() < 0.1 && c.north.abs() < 0.1, "{c:?}");
+    assert_eq!(m.world.contains(Vec2::new(0.0, 0.0)), Some(0));
+
+    // An explicit origin at the south-west corner.
+    let m = parse_geojson(
+        text,
+        &MapOptions {
+            origin: Some((42.369, -71.101)),
+            max_segment_m: None,
+        },
+    )
+    .unwrap();
+    let b = m.world.bounds();
+    assert!(b.min.east.abs() < 0.5 && b.min.north.abs() < 0.5, "{b:?}");
+
+    // Out-of-range lon/lat names the feature.
+    let bad = text.replace("42.371]", "91.0]");
+    let e = parse_geojson(&bad, &MapOptions::default()).unwrap_err();
+    assert!(matches!(e, GeoJsonError::Invalid(_)));
+    assert!(e.to_string().starts_with("feature 0, ring 0: "), "{e}");
+}
+
+#[test]
+fn single_feature_and_bare_geometry_are_accepted() {
+    let f = r#"{ "type": "Feature", "frame": "local", "properties": null,
+        "geometry": { "type": "LineString", "coordinates": [[0,0],[10,0]] } }"#;
+    let m = parse_geojson(f, &MapOptions::default()).unwrap();
+    assert_eq!((m.frame, m.world.stats().walls), (Frame::Local, 1));
+    let g = r#"{ "type": "Polygon", "coordinates": [[[0,0],[0.001,0],[0.001,0.001]]] }"#;
+    let m = parse_geojson(g, &MapOptions::default()).unwrap();
+    assert_eq!(m.world.stats().buildings, 1);
+    assert!(matches!(m.frame, Frame::Wgs84 { .. }));
+}
+
+#[test]
+fn broken_json_names_file_line_and_column() {
+    let path = write(
+        "broken.geojson",
+        "{\n  \"type\": \"FeatureCollection\",\n  \"features\": [ }\n",
+    );
+    let e = load_map(&path, &MapOptions::default()).unwrap_err();
+    assert!(matches!(e, MapFileError::Parse { .. }), "{e:?}");
+    let msg = e.to_string();
+    assert!(msg.starts_with(&path.display().to_string()), "{msg}");
+    assert!(msg.contains("line 3"), "{msg}");
+    assert!(msg.contains("column"), "{msg}");
+}
+
+#[test]
+fn huge_numbers_are_caught() {
+    let text = r#"{ "type": "FeatureCollection", "frame": "local", "features": [
+      { "type": "Feature", "properties": {}, "geometry": { "type": "LineString",
+        "coordinates": [[0,0],[1e400,0]] } } ] }"#;
+    assert!(parse_geojson(text, &MapOptions::default()).is_err());
+    let text = text.replace("1e400", "1e300");
+    let e = parse_geojson(&text, &MapOptions::default()).unwrap_err();
+    assert!(e.to_string().starts_with("feature 0: "), "{e}");
+}
+
+#[test]
+fn unknown_frame_is_an_error_naming_it() {
+    let text = LOCAL.replace("\"frame\": \"local\"", "\"frame\": \"utm\"");
+    let path = write("utm.geojson", &text);
+    let e = load_map(&path, &MapOptions::default()).unwrap_err();
+    assert!(matches!(e, MapFileError::Parse { .. }), "{e:?}");
+    assert!(e.to_string().contains("\"utm\""), "{e}");
+}
+
+#[test]
+fn too_few_points_names_the_feature() {
+    let text = r#"{ "type": "FeatureCollection", "frame": "local", "features": [
+      { "type": "Feature", "properties": {}, "geometry": { "type": "LineString",
+        "coordinates": [[0,0],[10,0]] } },
+      { "type": "Feature", "properties": {}, "geometry": { "type": "Polygon",
+        "coordinates": [[[0,0],[10,0],[0,0]]] } } ] }"#;
+    let path = write("few.geojson", text);
+    let e = load_map(&path, &MapOptions::default()).unwrap_err();
+    assert!(matches!(e, MapFileError::Invalid { .. }), "{e:?}");
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with(&format!("{}: feature 1, ring 0: ", path.display())),
+        "{msg}"
+    );
+    assert!(msg.contains("fewer than 3"), "{msg}");
+}
+
+#[test]
+fn only_points_is_an_empty_map() {
+    let text = r#"{ "type": "FeatureCollection", "frame": "local", "features": [
+      { "type": "Feature", "properties": {}, "geometry": { "type": "Point", "coordinates": [0,0] } } ] }"#;
+    let e = parse_geojson(text, &MapOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("empty map"), "{e}");
+}
+
+#[test]
+fn osm_and_unknown_extensions_are_unsupported() {
+    let e = load_map(&PathBuf::from("city.osm.pbf"), &MapOptions::default()).unwrap_err();
+    assert!(matches!(e, MapFileError::Unsupported { .. }));
+    assert!(e
+        .to_string()
+        .contains("OpenStreetMap import is not implemented yet"));
+    let e = load_map(&PathBuf::from("city.osm"), &MapOptions::default()).unwrap_err();
+    assert!(matches!(e, MapFileError::Unsupported { .. }));
+    let e = load_map(&PathBuf::from("city.shp"), &MapOptions::default()).unwrap_err();
+    assert!(matches!(e, MapFileError::Unsupported { .. }));
+    let e = load_map(
+        &PathBuf::from("/nonexistent/city.geojson"),
+        &MapOptions::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, MapFileError::Io { .. }));
+}
