@@ -17,6 +17,8 @@ pub struct Cli {
 pub enum Command {
     /// Fly one scenario and judge it (reached / collided / timeout).
     Run(RunArgs),
+    /// Fly many runs over one map (the thesis's perimeter protocol, random pairs, sweeps).
+    Batch(BatchArgs),
     /// Validate a map and print its statistics.
     Check(CheckArgs),
 }
@@ -49,6 +51,23 @@ pub struct RunArgs {
     /// Stationary target E,N in metres.
     #[arg(long, value_name = "E,N", value_parser = parse_pair, allow_hyphen_values = true)]
     pub target: Option<(f64, f64)>,
+    /// Scenario settings.
+    #[command(flatten)]
+    pub flags: ScenarioFlags,
+    /// Print one JSON object (DESIGN.md `run --json`) instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write every step to FILE.csv.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trajectory: Option<PathBuf>,
+    /// Map reading.
+    #[command(flatten)]
+    pub map_args: MapArgs,
+}
+
+/// Settings shared by `run` and `batch`; they override the scenario file.
+#[derive(Debug, Args, Clone, Default)]
+pub struct ScenarioFlags {
     /// Aircraft model.
     #[arg(long, value_enum)]
     pub vehicle: Option<VehicleArg>,
@@ -64,15 +83,63 @@ pub struct RunArgs {
     /// Time limit, seconds.
     #[arg(long, value_name = "S")]
     pub max_time: Option<f64>,
-    /// Print one JSON object (DESIGN.md `run --json`) instead of a summary.
+}
+
+/// `mavguide batch`.
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    /// Scenario file (TOML) for the sensors, guidance, vehicle and sim settings; its start and
+    /// target are replaced by the protocol's.
+    #[arg(long, value_name = "FILE.toml")]
+    pub scenario: Option<PathBuf>,
+    /// Map file (GeoJSON); overrides the scenario's.
+    #[arg(long, value_name = "MAP")]
+    pub map: Option<PathBuf>,
+    /// Where starts and targets come from.
+    #[arg(long, value_enum, default_value = "perimeter")]
+    pub protocol: ProtocolArg,
+    /// Perimeter protocol: metres between starts along the edge.
+    #[arg(long, value_name = "M", default_value_t = 25.0)]
+    pub spacing: f64,
+    /// The batch area W,S,E,N in metres (default: the map's bounding box).
+    #[arg(long, value_name = "W,S,E,N", value_parser = parse_area, allow_hyphen_values = true)]
+    pub area: Option<(f64, f64, f64, f64)>,
+    /// Random protocol: number of runs.
+    #[arg(long, value_name = "N", default_value_t = 64)]
+    pub runs: usize,
+    /// Random protocol: seed.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Random protocol: least distance between a start and its target, metres.
+    #[arg(long, value_name = "M", default_value_t = 100.0)]
+    pub min_distance: f64,
+    /// Sweep one scenario parameter: PARAM=v1,v2,... (e.g. sensor.range_m=10,15,20,25,30).
+    #[arg(long, value_name = "PARAM=V1,V2,...")]
+    pub sweep: Option<String>,
+    /// Worker threads (default: all cores). Results are identical at any count.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Scenario settings.
+    #[command(flatten)]
+    pub flags: ScenarioFlags,
+    /// Print one JSON summary object instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Write every step to FILE.csv.
-    #[arg(long, value_name = "FILE.csv")]
-    pub trajectory: Option<PathBuf>,
+    /// Write one CSV row per run.
+    #[arg(long, value_name = "RUNS.csv")]
+    pub out: Option<PathBuf>,
     /// Map reading.
     #[command(flatten)]
     pub map_args: MapArgs,
+}
+
+/// `--protocol`.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ProtocolArg {
+    /// The thesis's: starts every `--spacing` m around the area's edge, target opposite.
+    Perimeter,
+    /// `--runs` random start/target pairs in free space, `--seed`ed.
+    Random,
 }
 
 /// `mavguide check`.
@@ -127,4 +194,22 @@ fn parse_pair(s: &str) -> Result<(f64, f64), String> {
             .ok_or_else(|| format!("`{}` is not a finite number", t.trim()))
     };
     Ok((num(a)?, num(b)?))
+}
+
+fn parse_area(s: &str) -> Result<(f64, f64, f64, f64), String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("`{}` is not a finite number", t.trim()))
+        })
+        .collect::<Result<_, _>>()?;
+    match v[..] {
+        [w, s, e, n] if w < e && s < n => Ok((w, s, e, n)),
+        [_, _, _, _] => Err("expected W < E and S < N".into()),
+        _ => Err(format!("expected four numbers W,S,E,N, got `{s}`")),
+    }
 }

@@ -48,15 +48,26 @@ fn check_map(features: &str) -> String {
 
 #[test]
 fn huge_coordinate_names_the_feature() {
-    let e = check_map(&format!("{},{}", polygon(GOOD), polygon("[[0,0],[1e300,0],[1,1],[0,0]]")));
+    let e = check_map(&format!(
+        "{},{}",
+        polygon(GOOD),
+        polygon("[[0,0],[1e300,0],[1,1],[0,0]]")
+    ));
     assert!(e.contains("feature 1"), "{e}");
 }
 
 #[test]
 fn infinite_coordinate_names_its_place_in_the_file() {
     // JSON has no NaN or infinity; a number too large for a double is where they can come in.
-    let e = check_map(&format!("{},{}", polygon(GOOD), polygon("[[0,0],[1e999,0],[1,1],[0,0]]")));
-    assert!(e.contains("out of range") && e.contains("line 1 column"), "{e}");
+    let e = check_map(&format!(
+        "{},{}",
+        polygon(GOOD),
+        polygon("[[0,0],[1e999,0],[1,1],[0,0]]")
+    ));
+    assert!(
+        e.contains("out of range") && e.contains("line 1 column"),
+        "{e}"
+    );
 }
 
 #[test]

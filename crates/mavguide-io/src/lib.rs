@@ -3,14 +3,18 @@
 //! files) serializes; the simulator works on plain Rust types.
 #![deny(missing_docs)]
 
+mod batch;
 mod report;
 mod scenario;
 mod trajectory;
 
+pub use batch::{
+    write_runs_csv, BatchReport, BatchRows, FailureReport, SkippedReport, RUNS_HEADER,
+};
 pub use report::{CollisionReport, RunReport, TransitionReport};
 pub use scenario::{
-    GuidanceSpec, ScenarioBuild, ScenarioFile, SensorSpec, SimSpec, StartSpec, TargetSpec,
-    VehicleSpec,
+    GuidanceSpec, ScenarioBuild, ScenarioFile, ScenarioSource, SensorSpec, SimSpec, StartSpec,
+    TargetSpec, VehicleSpec,
 };
 pub use trajectory::write_trajectory_csv;
 

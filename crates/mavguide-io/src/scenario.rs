@@ -144,6 +144,81 @@ pub struct SimSpec {
     pub capture_radius_m: Option<f64>,
 }
 
+/// A scenario file's table before it is checked, so that a sweep can set any field by its
+/// dotted name (`sensor.range_m`) and then parse each variant with the same checks.
+#[derive(Debug, Clone, Default)]
+pub struct ScenarioSource {
+    /// The file, if any (`None`: flags only).
+    pub path: Option<PathBuf>,
+    table: toml::Table,
+}
+
+impl ScenarioSource {
+    /// Reads `path` as TOML.
+    pub fn read(path: &Path) -> Result<ScenarioSource, InputError> {
+        let text = std::fs::read_to_string(path).map_err(|source| InputError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        let table: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| InputError::Parse {
+                path: path.to_owned(),
+                message: e.to_string().trim_end().to_owned(),
+            })?;
+        Ok(ScenarioSource {
+            path: Some(path.to_owned()),
+            table,
+        })
+    }
+
+    /// Sets the field `key` (dotted: `sensor.range_m`) to `value`, read as a TOML value (a
+    /// number, a boolean, a quoted string) or else as a bare string (`vehicle.model=kinematic`).
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
+        let parsed = format!("v = {value}")
+            .parse::<toml::Table>()
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(value.to_owned()));
+        let mut parts: Vec<&str> = key.split('.').collect();
+        let last = parts
+            .pop()
+            .filter(|s| !s.is_empty())
+            .ok_or_else(|| format!("empty parameter name `{key}`"))?;
+        let mut table = &mut self.table;
+        for p in parts {
+            let entry = table
+                .entry(p.to_owned())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            table = entry
+                .as_table_mut()
+                .ok_or_else(|| format!("`{p}` in `{key}` is not a table"))?;
+        }
+        table.insert(last.to_owned(), parsed);
+        Ok(())
+    }
+
+    /// Checks the table as a scenario file; a relative `map` is resolved against the file's folder.
+    pub fn parse(&self) -> Result<ScenarioFile, InputError> {
+        let label = self
+            .path
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("command line"));
+        let mut file: ScenarioFile =
+            ScenarioFile::deserialize(self.table.clone()).map_err(|e| InputError::Parse {
+                path: label,
+                message: e.to_string().trim_end().to_owned(),
+            })?;
+        if let (Some(map), Some(path)) = (&file.map, &self.path) {
+            if map.is_relative() {
+                let base = path.parent().unwrap_or(Path::new("."));
+                file.map = Some(base.join(map));
+            }
+        }
+        Ok(file)
+    }
+}
+
 /// A built scenario and the map it flies over.
 #[derive(Debug, Clone)]
 pub struct ScenarioBuild {
@@ -156,21 +231,7 @@ pub struct ScenarioBuild {
 impl ScenarioFile {
     /// Reads and parses `path`; a relative `map` is resolved against the file's folder.
     pub fn read(path: &Path) -> Result<ScenarioFile, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|source| InputError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let mut file = Self::parse(&text).map_err(|message| InputError::Parse {
-            path: path.to_owned(),
-            message,
-        })?;
-        if let Some(map) = &file.map {
-            if map.is_relative() {
-                let base = path.parent().unwrap_or(Path::new("."));
-                file.map = Some(base.join(map));
-            }
-        }
-        Ok(file)
+        ScenarioSource::read(path)?.parse()
     }
 
     /// Parses scenario text; the error is the parser's message with line and column.
@@ -356,6 +417,21 @@ capture_radius_m = 2.0
         assert_eq!(b.scenario.sensor.range_m, 15.0);
         assert_eq!(b.scenario.sim.dt_s, 0.02);
         assert!((b.scenario.start.heading.degrees() - 90.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_sweep_sets_any_field_by_its_dotted_name_and_keeps_the_checks() {
+        let mut src = ScenarioSource::default();
+        src.set("sensor.range_m", "15").unwrap();
+        src.set("vehicle.model", "kinematic").unwrap();
+        src.set("guidance.turn_gain_per_s", "2.5").unwrap();
+        let f = src.parse().unwrap();
+        assert_eq!(f.sensor.range_m, Some(15.0));
+        assert_eq!(f.vehicle.model.as_deref(), Some("kinematic"));
+        assert_eq!(f.guidance.params, vec![("turn_gain_per_s".to_owned(), 2.5)]);
+        src.set("sensor.rnage_m", "15").unwrap();
+        let e = src.parse().unwrap_err().to_string();
+        assert!(e.contains("rnage_m"), "{e}");
     }
 
     #[test]

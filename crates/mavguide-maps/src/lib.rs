@@ -21,6 +21,7 @@
 #![deny(missing_docs)]
 
 pub mod projection;
+pub mod write;
 
 use geojson::{Feature, GeoJson, Geometry, GeometryValue, JsonObject, Position};
 use mavguide_core::Vec2;

@@ -127,6 +127,8 @@ pub struct TransitionRecord {
     pub to: State,
     /// Where the aircraft was.
     pub position: Vec2,
+    /// Its heading then.
+    pub heading: Heading,
 }
 
 /// One simulation step, as the trajectory CSV prints it.
@@ -337,6 +339,7 @@ pub fn fly_vehicle(world: &World, scenario: &Scenario, vehicle: &mut dyn Vehicle
                 from: tr.from,
                 to: tr.to,
                 position: pose.position,
+                heading: pose.heading,
             });
         }
         if cfg.record_trajectory {

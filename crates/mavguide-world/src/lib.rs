@@ -157,6 +157,14 @@ impl World {
         })
     }
 
+    /// Every building footprint: its source feature index and its cleaned rings (outer first,
+    /// then courtyards; not closed, duplicate points dropped), in build order. For drawing maps.
+    pub fn footprints(&self) -> impl Iterator<Item = (usize, &[Vec<Vec2>])> + '_ {
+        self.buildings
+            .iter()
+            .map(|b| (b.feature, b.rings.as_slice()))
+    }
+
     /// Counts and measures of the map.
     pub fn stats(&self) -> MapStats {
         self.stats

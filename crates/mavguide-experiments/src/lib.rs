@@ -1,0 +1,162 @@
+//! Batches of flights over one map: the thesis's protocol of section 5.1 (starts every 25 m
+//! around the edge of the environment, target opposite through the centre, initial heading
+//! toward the centre) and seeded random start/target pairs; run in parallel, judged, classified
+//! by failure mode (section 5.2), and summarised.
+//!
+//! Results are identical, bit for bit, at any thread count: each run is a pure function of the
+//! map, the scenario template and its start/target, and results are kept in plan order.
+#![deny(missing_docs)]
+
+mod classify;
+mod plan;
+mod stats;
+
+pub use classify::{FailureClass, LOOP_MIN_INTERVAL_S};
+pub use plan::{perimeter, random_pairs, Plan, PlannedRun, Skipped};
+pub use stats::{median, wilson_interval, Summary};
+
+use mavguide_core::Vec2;
+use mavguide_sim::{Collision, Outcome, Scenario, TargetTrack};
+use mavguide_vehicle::Pose;
+use mavguide_world::World;
+use rayon::prelude::*;
+
+/// Every how many steps a batch keeps a point of each path (for loop detection and plots).
+pub const PATH_DECIMATION: usize = 10;
+
+/// One judged run of a batch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunRecord {
+    /// Position in the plan (0-based).
+    pub index: usize,
+    /// Start pose.
+    pub start: Pose,
+    /// Stationary target.
+    pub target: Vec2,
+    /// How it ended.
+    pub outcome: Outcome,
+    /// s.
+    pub time_s: f64,
+    /// m.
+    pub path_length_m: f64,
+    /// Closest approach to a wall, m.
+    pub min_clearance_m: f64,
+    /// Closest approach to the target, m.
+    pub min_target_distance_m: f64,
+    /// The collision, if any.
+    pub collision: Option<Collision>,
+    /// Number of state changes (not counting the start-up one).
+    pub transitions: usize,
+    /// State changes per second of flight: the chatter measure.
+    pub transitions_per_s: f64,
+    /// HEAD_TO_CORNER left with the aircraft heading more than 90 deg off the target (Fig. 5.2.3).
+    pub missed_corners: usize,
+    /// Failure mode (section 5.2).
+    pub class: FailureClass,
+    /// The path, every [`PATH_DECIMATION`] steps, with the end point.
+    pub path: Vec<Vec2>,
+}
+
+/// A whole batch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BatchResult {
+    /// Flown runs, in plan order.
+    pub runs: Vec<RunRecord>,
+    /// Starts that could not be flown.
+    pub skipped: Vec<Skipped>,
+}
+
+/// A batch could not be set up.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BatchError(pub String);
+
+impl core::fmt::Display for BatchError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BatchError {}
+
+/// Flies every planned run of `plan` with `template`'s sensors, guidance, vehicle and sim
+/// settings, on `threads` worker threads (0 = rayon's default), calling `on_done` after each run
+/// (from any thread, in any order: for a progress bar only).
+pub fn run_batch(
+    world: &World,
+    template: &Scenario,
+    plan: &Plan,
+    threads: usize,
+    on_done: &(dyn Fn() + Sync),
+) -> Result<BatchResult, BatchError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| BatchError(format!("cannot start {threads} threads: {e}")))?;
+    let runs = pool.install(|| {
+        plan.runs
+            .par_iter()
+            .map(|planned| {
+                let r = fly_one(world, template, planned);
+                on_done();
+                r
+            })
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    Ok(BatchResult {
+        runs,
+        skipped: plan.skipped.clone(),
+    })
+}
+
+fn fly_one(
+    world: &World,
+    template: &Scenario,
+    planned: &PlannedRun,
+) -> Result<RunRecord, BatchError> {
+    let mut scenario = template.clone();
+    scenario.start = planned.start;
+    scenario.target = TargetTrack::Fixed(planned.target);
+    scenario.sim.record_trajectory = true;
+    let result = mavguide_sim::fly(world, &scenario)
+        .map_err(|e| BatchError(format!("run {}: {e}", planned.index)))?;
+    let mut path: Vec<Vec2> = result
+        .trajectory
+        .iter()
+        .step_by(PATH_DECIMATION)
+        .map(|s| s.position)
+        .collect();
+    if let Some(last) = result.trajectory.last() {
+        if path.last() != Some(&last.position) {
+            path.push(last.position);
+        }
+    }
+    let headings: Vec<_> = result
+        .trajectory
+        .iter()
+        .step_by(PATH_DECIMATION)
+        .map(|s| (s.t_s, s.position, s.heading))
+        .collect();
+    let transitions = result.transitions.len().saturating_sub(1);
+    let missed_corners = classify::missed_corners(&result.transitions, planned.target);
+    let class = classify::classify(&result, &headings);
+    Ok(RunRecord {
+        index: planned.index,
+        start: planned.start,
+        target: planned.target,
+        outcome: result.outcome,
+        time_s: result.time_s,
+        path_length_m: result.path_length_m,
+        min_clearance_m: result.min_clearance_m,
+        min_target_distance_m: result.min_target_distance_m,
+        collision: result.collision,
+        transitions,
+        transitions_per_s: if result.time_s > 0.0 {
+            transitions as f64 / result.time_s
+        } else {
+            0.0
+        },
+        missed_corners,
+        class,
+        path,
+    })
+}

@@ -1,0 +1,186 @@
+//! `batch --out RUNS.csv` (one row per run) and `batch --json` (the summary).
+
+use crate::InputError;
+use mavguide_experiments::{BatchResult, Summary};
+use serde::Serialize;
+use std::io::Write;
+use std::path::Path;
+
+/// The CSV header; `sweep_param,sweep_value` come first when the batch is a sweep.
+pub const RUNS_HEADER: &str = "index,start_east_m,start_north_m,start_heading_deg,target_east_m,target_north_m,outcome,class,time_s,path_length_m,min_clearance_m,min_target_distance_m,transitions,transitions_per_s,missed_corners,collision_east_m,collision_north_m,collision_obstacle";
+
+/// One batch (or one point of a sweep) for the CSV writer.
+pub struct BatchRows<'a> {
+    /// The sweep's parameter and value, if a sweep.
+    pub sweep: Option<(&'a str, &'a str)>,
+    /// The runs.
+    pub batch: &'a BatchResult,
+}
+
+/// Writes the runs of `batches` to `path`, one row per run, numbers in Rust's shortest
+/// round-trip form (so the bytes are the same whenever the results are).
+pub fn write_runs_csv(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), InputError> {
+    let io = |source| InputError::Io {
+        path: path.to_owned(),
+        source,
+    };
+    let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+    let sweep = batches.iter().any(|b| b.sweep.is_some());
+    if sweep {
+        write!(w, "sweep_param,sweep_value,").map_err(io)?;
+    }
+    writeln!(w, "{RUNS_HEADER}").map_err(io)?;
+    for b in batches {
+        for r in &b.batch.runs {
+            if let Some((p, v)) = b.sweep {
+                write!(w, "{p},{v},").map_err(io)?;
+            }
+            let (ce, cn, co) = match r.collision {
+                Some(c) => (
+                    c.position.east.to_string(),
+                    c.position.north.to_string(),
+                    c.obstacle.0.to_string(),
+                ),
+                None => Default::default(),
+            };
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                r.index,
+                r.start.position.east,
+                r.start.position.north,
+                r.start.heading.degrees(),
+                r.target.east,
+                r.target.north,
+                r.outcome.name(),
+                r.class.name(),
+                (r.time_s * 1e6).round() / 1e6,
+                r.path_length_m,
+                r.min_clearance_m,
+                r.min_target_distance_m,
+                r.transitions,
+                r.transitions_per_s,
+                r.missed_corners,
+                ce,
+                cn,
+                co
+            )
+            .map_err(io)?;
+        }
+    }
+    w.flush().map_err(io)
+}
+
+/// DESIGN.md's `batch --json` object.
+#[derive(Debug, Clone, Serialize)]
+pub struct BatchReport {
+    /// Runs flown.
+    pub runs: usize,
+    /// Reached.
+    pub reached: usize,
+    /// Collided.
+    pub collided: usize,
+    /// Timed out.
+    pub timeout: usize,
+    /// Starts skipped (inside or too near a building).
+    pub skipped: usize,
+    /// Closest approach to any wall over all runs, m.
+    pub min_clearance_m: Option<f64>,
+    /// Median closest approach to the target, m.
+    pub median_min_target_distance_m: Option<f64>,
+    /// reached / runs.
+    pub success_rate: f64,
+    /// Wilson 95 % interval of the success rate.
+    pub success_ci95: [f64; 2],
+    /// Closest approach to a wall among the runs that reached, m.
+    pub min_clearance_reached_m: Option<f64>,
+    /// Worst miss distance among the runs that reached, m.
+    pub max_miss_reached_m: f64,
+    /// Timeouts going round a loop.
+    pub loops: usize,
+    /// Collisions while heading away from the target.
+    pub collisions_heading_away: usize,
+    /// HEAD_TO_CORNER exits heading away from the target.
+    pub missed_corners: usize,
+    /// Mean state changes per second.
+    pub mean_transitions_per_s: f64,
+    /// The runs that did not reach, with their class.
+    pub failures: Vec<FailureReport>,
+    /// The starts skipped and why.
+    pub skipped_starts: Vec<SkippedReport>,
+}
+
+/// A failed run in the report.
+#[derive(Debug, Clone, Serialize)]
+pub struct FailureReport {
+    /// Plan index.
+    pub index: usize,
+    /// `[east, north]`.
+    pub start: [f64; 2],
+    /// `[east, north]`.
+    pub target: [f64; 2],
+    /// Outcome.
+    pub outcome: &'static str,
+    /// Failure class.
+    pub class: &'static str,
+}
+
+/// A skipped start in the report.
+#[derive(Debug, Clone, Serialize)]
+pub struct SkippedReport {
+    /// Plan index.
+    pub index: usize,
+    /// `[east, north]`.
+    pub start: [f64; 2],
+    /// Why.
+    pub reason: String,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+impl BatchReport {
+    /// The report of `batch`.
+    pub fn new(batch: &BatchResult) -> Self {
+        let s = Summary::of(batch);
+        BatchReport {
+            runs: s.runs,
+            reached: s.reached,
+            collided: s.collided,
+            timeout: s.timeout,
+            skipped: s.skipped,
+            min_clearance_m: finite(s.min_clearance_m),
+            median_min_target_distance_m: finite(s.median_min_target_distance_m),
+            success_rate: s.success_rate,
+            success_ci95: [s.success_ci95.0, s.success_ci95.1],
+            min_clearance_reached_m: finite(s.min_clearance_reached_m),
+            max_miss_reached_m: s.max_miss_reached_m,
+            loops: s.loops,
+            collisions_heading_away: s.collisions_heading_away,
+            missed_corners: s.missed_corners,
+            mean_transitions_per_s: s.mean_transitions_per_s,
+            failures: batch
+                .runs
+                .iter()
+                .filter(|r| r.outcome != mavguide_sim::Outcome::Reached)
+                .map(|r| FailureReport {
+                    index: r.index,
+                    start: [r.start.position.east, r.start.position.north],
+                    target: [r.target.east, r.target.north],
+                    outcome: r.outcome.name(),
+                    class: r.class.name(),
+                })
+                .collect(),
+            skipped_starts: batch
+                .skipped
+                .iter()
+                .map(|k| SkippedReport {
+                    index: k.index,
+                    start: [k.start.east, k.start.north],
+                    reason: k.reason.clone(),
+                })
+                .collect(),
+        }
+    }
+}
