@@ -21,6 +21,171 @@ pub enum Command {
     Batch(BatchArgs),
     /// Validate a map and print its statistics.
     Check(CheckArgs),
+    /// Analyse the 6-DOF aircraft: trim, yaw-rate step, turn capability, open-loop modes.
+    Analyze(AnalyzeArgs),
+    /// Generate maps.
+    Gen(GenArgs),
+    /// Draw a flight (from `run --trajectory FILE.csv`) over its map, or its time series.
+    Plot(PlotArgs),
+}
+
+/// `mavguide analyze`.
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    /// What to analyse.
+    #[command(subcommand)]
+    pub what: AnalyzeWhat,
+}
+
+/// Options shared by the analyses.
+#[derive(Debug, Args, Clone)]
+pub struct AircraftArgs {
+    /// A TOML file of 6-DOF aircraft parameters (default: the thesis's MAV).
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+    /// Print one JSON object instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The analyses.
+#[derive(Debug, Subcommand)]
+pub enum AnalyzeWhat {
+    /// Level-flight trim at a speed: alpha, elevator, throttle, thrust, CL, CD.
+    Trim {
+        /// Airspeed, m/s.
+        #[arg(long, default_value_t = 10.0)]
+        speed: f64,
+        /// Aircraft.
+        #[command(flatten)]
+        aircraft: AircraftArgs,
+    },
+    /// The closed-loop response to a heading-rate step from trimmed level flight.
+    Step {
+        /// Commanded heading rate, rad/s (positive = right).
+        #[arg(long, default_value_t = 1.25, allow_hyphen_values = true)]
+        yaw_rate: f64,
+        /// Simulated time, s.
+        #[arg(long, default_value_t = 5.0)]
+        duration: f64,
+        /// Also draw the response's time series to FILE.svg/.png.
+        #[arg(long, value_name = "FILE")]
+        plot: Option<PathBuf>,
+        /// Aircraft.
+        #[command(flatten)]
+        aircraft: AircraftArgs,
+    },
+    /// Figure 4.2.1: maximum turn rate and minimum radius against speed, and the turn rate the
+    /// simulated aircraft sustains.
+    TurnCapability {
+        /// Speeds, m/s.
+        #[arg(long, value_delimiter = ',', default_value = "4,6,8,10,12,14,16")]
+        speeds: Vec<f64>,
+        /// Aircraft.
+        #[command(flatten)]
+        aircraft: AircraftArgs,
+    },
+    /// Open-loop eigenvalues about level trim.
+    Modes {
+        /// Airspeed, m/s.
+        #[arg(long, default_value_t = 10.0)]
+        speed: f64,
+        /// Aircraft.
+        #[command(flatten)]
+        aircraft: AircraftArgs,
+    },
+}
+
+/// `mavguide gen`.
+#[derive(Debug, Args)]
+pub struct GenArgs {
+    /// What to generate.
+    #[command(subcommand)]
+    pub what: GenWhat,
+}
+
+/// Generators.
+#[derive(Debug, Subcommand)]
+pub enum GenWhat {
+    /// A city with the thesis's character (section 5.1), reproducible from its seed.
+    City(CityArgs),
+}
+
+/// `mavguide gen city`.
+#[derive(Debug, Args)]
+pub struct CityArgs {
+    /// `thesis-env1`, `thesis-env2` or `harvard-like`.
+    #[arg(long, default_value = "thesis-env1")]
+    pub preset: String,
+    /// Random seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output GeoJSON (local frame).
+    #[arg(short = 'o', long = "output", value_name = "MAP.geojson")]
+    pub output: PathBuf,
+    /// Area W,H in metres (overrides the preset).
+    #[arg(long, value_name = "W,H", value_parser = parse_pair)]
+    pub area_size: Option<(f64, f64)>,
+    /// Least street width (free passage between buildings), metres.
+    #[arg(long, value_name = "M")]
+    pub street_width: Option<f64>,
+    /// Number of wall segments to aim for.
+    #[arg(long, value_name = "N")]
+    pub obstacles: Option<usize>,
+    /// Wall segment lengths MIN,MEAN,MAX in metres.
+    #[arg(long, value_name = "MIN,MEAN,MAX", value_delimiter = ',', num_args = 3)]
+    pub segments: Option<Vec<f64>>,
+    /// Vertex jitter, metres.
+    #[arg(long, value_name = "M")]
+    pub jitter: Option<f64>,
+}
+
+/// `mavguide plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// A trajectory CSV written by `mavguide run --trajectory`.
+    pub input: PathBuf,
+    /// The map the flight flew over.
+    #[arg(long, value_name = "MAP")]
+    pub map: PathBuf,
+    /// Output picture: .svg or .png.
+    #[arg(short = 'o', long = "output", value_name = "FIG.svg|FIG.png")]
+    pub output: PathBuf,
+    /// Which picture.
+    #[arg(long, value_enum, default_value = "map")]
+    pub kind: PlotKind,
+    /// Picture options.
+    #[command(flatten)]
+    pub picture: PictureArgs,
+    /// Map reading.
+    #[command(flatten)]
+    pub map_args: MapArgs,
+}
+
+/// Options of every picture.
+#[derive(Debug, Args, Clone, Default)]
+pub struct PictureArgs {
+    /// Show only this window W,S,E,N in metres (for close-ups like Figures 5.2.2b, 5.2.3b).
+    #[arg(long, value_name = "W,S,E,N", value_parser = parse_area, allow_hyphen_values = true)]
+    pub zoom: Option<(f64, f64, f64, f64)>,
+    /// Mark wall segment endpoints (Figure 5.1.1).
+    #[arg(long)]
+    pub endpoints: bool,
+    /// Picture size WxH in pixels.
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+    /// Title.
+    #[arg(long)]
+    pub title: Option<String>,
+}
+
+/// `plot --kind`.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum PlotKind {
+    /// The map and the flight, like Figure 3.4.6.
+    Map,
+    /// Time series: heading, yaw rates, state, clearance (and altitude, speed, bank for 6-DOF).
+    Series,
 }
 
 /// How map files are read.
@@ -60,6 +225,12 @@ pub struct RunArgs {
     /// Write every step to FILE.csv.
     #[arg(long, value_name = "FILE.csv")]
     pub trajectory: Option<PathBuf>,
+    /// Draw the flight over the map to FILE.svg or FILE.png.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Picture options for `--plot`.
+    #[command(flatten)]
+    pub picture: PictureArgs,
     /// Map reading.
     #[command(flatten)]
     pub map_args: MapArgs,
@@ -128,6 +299,13 @@ pub struct BatchArgs {
     /// Write one CSV row per run.
     #[arg(long, value_name = "RUNS.csv")]
     pub out: Option<PathBuf>,
+    /// Draw every trajectory over the map to FILE.svg or FILE.png (Figures 5.1.2, 5.1.4); for a
+    /// sweep, the first value's batch.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Picture options for `--plot`.
+    #[command(flatten)]
+    pub picture: PictureArgs,
     /// Map reading.
     #[command(flatten)]
     pub map_args: MapArgs,
@@ -212,4 +390,18 @@ fn parse_area(s: &str) -> Result<(f64, f64, f64, f64), String> {
         [_, _, _, _] => Err("expected W < E and S < N".into()),
         _ => Err(format!("expected four numbers W,S,E,N, got `{s}`")),
     }
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WxH in pixels, got `{s}`"))?;
+    let px = |t: &str| {
+        t.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|v| (16..=10_000).contains(v))
+            .ok_or_else(|| format!("`{t}` is not a size between 16 and 10000 pixels"))
+    };
+    Ok((px(w)?, px(h)?))
 }

@@ -1,8 +1,9 @@
 //! The commands behind the parsed command line.
 
 use crate::args::{
-    BatchArgs, CheckArgs, Cli, Command, GuidanceArg, MapArgs, ProtocolArg, RunArgs, ScenarioFlags,
-    SensorModelArg, VehicleArg,
+    AircraftArgs, AnalyzeArgs, AnalyzeWhat, BatchArgs, CheckArgs, CityArgs, Cli, Command, GenArgs,
+    GenWhat, GuidanceArg, MapArgs, PictureArgs, PlotArgs, PlotKind, ProtocolArg, RunArgs,
+    ScenarioFlags, SensorModelArg, VehicleArg,
 };
 use crate::Failure;
 use mavguide_io::{BatchReport, BatchRows, RunReport, ScenarioFile, ScenarioSource};
@@ -16,6 +17,9 @@ pub fn dispatch(cli: Cli) -> Result<(), Failure> {
         Command::Run(a) => run(a),
         Command::Check(a) => check(a),
         Command::Batch(a) => batch(a),
+        Command::Analyze(a) => analyze(a),
+        Command::Gen(a) => gen(a),
+        Command::Plot(a) => plot(a),
     }
 }
 
@@ -66,13 +70,20 @@ fn run(a: RunArgs) -> Result<(), Failure> {
         .as_ref()
         .map_or_else(|| "command line".to_owned(), |p| p.display().to_string());
     let mut built = file.build(&origin).map_err(input)?;
-    built.scenario.sim.record_trajectory = a.trajectory.is_some();
+    built.scenario.sim.record_trajectory = a.trajectory.is_some() || a.plot.is_some();
     let map = read_map(&built.map, &a.map_args)?;
     let result = mavguide_sim::fly(&map.world, &built.scenario)
         .map_err(|e| Failure::Input(format!("{origin}: {e}")))?;
     if let Some(path) = &a.trajectory {
-        mavguide_io::write_trajectory_csv(path, &result.trajectory)
+        mavguide_io::write_trajectory_csv(path, &result)
             .map_err(|e| Failure::Other(e.to_string()))?;
+    }
+    if let Some(path) = &a.plot {
+        let target = &built.scenario.target;
+        let view = mavguide_plot::FlightView::of(&result, target);
+        write_picture(path, &a.picture, |opts, format| {
+            mavguide_plot::map_flight(&map.world, &view, opts, format)
+        })?;
     }
     let report = RunReport::new(&result);
     if a.json {
@@ -109,9 +120,35 @@ fn run(a: RunArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The least turn radius of the default kinematic aircraft, m: 10 m/s at its 2 rad/s limit.
+const MIN_TURN_RADIUS_M: f64 = 5.0;
+
 fn check(a: CheckArgs) -> Result<(), Failure> {
     let map = read_map(&a.map, &a.map_args)?;
     let s = map.world.stats();
+    let passage = mavguide_gen::narrowest_passage(&map.world);
+    let too_narrow = 2.0 * MIN_TURN_RADIUS_M;
+    if let Some(p) = &passage {
+        if p.narrowest_m < too_narrow {
+            eprintln!(
+                "warning: {}: features {} and {} are only {:.2} m apart near ({:.1}, {:.1}), narrower than the aircraft can turn in (2 x {MIN_TURN_RADIUS_M} m)",
+                a.map.display(),
+                p.between.0,
+                p.between.1,
+                p.narrowest_m,
+                p.at.0.east,
+                p.at.0.north
+            );
+        }
+    }
+    let passage_json = passage.as_ref().map(|p| {
+        serde_json::json!({
+            "width_m": p.narrowest_m,
+            "between": [p.between.0, p.between.1],
+            "at": [[p.at.0.east, p.at.0.north], [p.at.1.east, p.at.1.north]],
+            "narrower_than_turn_m": p.narrowest_m < too_narrow,
+        })
+    });
     let frame = match map.frame {
         Frame::Local => serde_json::json!({"kind": "local"}),
         Frame::Wgs84 {
@@ -135,6 +172,8 @@ fn check(a: CheckArgs) -> Result<(), Failure> {
             "inside_corners": s.inside_corners,
             "outside_corners": s.outside_corners,
             "skipped_geometries": map.skipped_geometries,
+            "narrowest_passage": passage_json,
+            "area": map.area.map(|b| [b.min.east, b.min.north, b.max.east, b.max.north]),
             "warnings": map.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
         });
         println!("{}", serde_json::to_string_pretty(&v).expect("json"));
@@ -170,6 +209,19 @@ fn check(a: CheckArgs) -> Result<(), Failure> {
             "corners: {} inside (< 120 deg free space), {} outside (> 240 deg)",
             s.inside_corners, s.outside_corners
         );
+        match &passage {
+            Some(p) => println!(
+                "narrowest passage between buildings: {:.2} m (features {} and {}, near ({:.1}, {:.1}))",
+                p.narrowest_m, p.between.0, p.between.1, p.at.0.east, p.at.0.north
+            ),
+            None => println!("narrowest passage between buildings: none (fewer than two)"),
+        }
+        if let Some(b) = map.area {
+            println!(
+                "declared area: east {:.1} to {:.1} m, north {:.1} to {:.1} m",
+                b.min.east, b.max.east, b.min.north, b.max.north
+            );
+        }
         println!("warnings: {}", map.warnings.len());
     }
     Ok(())
@@ -292,7 +344,7 @@ fn batch(a: BatchArgs) -> Result<(), Failure> {
             min: mavguide_core::Vec2::new(w, s),
             max: mavguide_core::Vec2::new(e, n),
         },
-        None => world.bounds(),
+        None => map.area.unwrap_or_else(|| world.bounds()),
     };
     let clearance = templates[0].scenario.sim.capture_radius_m;
     let plan = match a.protocol {
@@ -335,6 +387,22 @@ fn batch(a: BatchArgs) -> Result<(), Failure> {
             })
             .collect();
         mavguide_io::write_runs_csv(out, &rows).map_err(|e| Failure::Other(e.to_string()))?;
+    }
+    if let Some(path) = &a.plot {
+        let runs: Vec<mavguide_plot::BatchRunView> = results[0]
+            .runs
+            .iter()
+            .map(|r| mavguide_plot::BatchRunView {
+                path: &r.path,
+                start: r.start.position,
+                target: r.target,
+                outcome: r.outcome,
+                collision: r.collision.map(|c| c.position),
+            })
+            .collect();
+        write_picture(path, &a.picture, |opts, format| {
+            mavguide_plot::batch_map(world, &runs, opts, format)
+        })?;
     }
     let reports: Vec<BatchReport> = results.iter().map(BatchReport::new).collect();
     if a.json {
@@ -475,4 +543,275 @@ fn print_batch_table(
             );
         }
     }
+}
+
+/// Renders a picture in the format `path`'s extension names and writes it.
+fn write_picture(
+    path: &Path,
+    picture: &PictureArgs,
+    draw: impl FnOnce(
+        &mavguide_plot::PlotOptions,
+        mavguide_plot::Format,
+    ) -> Result<Vec<u8>, mavguide_plot::PlotError>,
+) -> Result<(), Failure> {
+    let format = mavguide_plot::Format::from_path(path).ok_or_else(|| {
+        Failure::Input(format!(
+            "{}: the picture must be .svg or .png",
+            path.display()
+        ))
+    })?;
+    let mut opts = mavguide_plot::PlotOptions::default();
+    if let Some(size) = picture.size {
+        opts.size_px = size;
+    }
+    opts.zoom = picture.zoom;
+    opts.show_endpoints = picture.endpoints;
+    opts.title = picture.title.clone();
+    let bytes =
+        draw(&opts, format).map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?;
+    std::fs::write(path, bytes).map_err(|e| Failure::Other(format!("{}: {e}", path.display())))
+}
+
+fn plot(a: PlotArgs) -> Result<(), Failure> {
+    let flight = mavguide_io::read_trajectory_csv(&a.input).map_err(input)?;
+    let map = read_map(&a.map, &a.map_args)?;
+    let last = flight.samples.last().expect("a trajectory file has rows");
+    let collision =
+        (flight.outcome.as_deref() == Some("collided")).then(|| mavguide_sim::Collision {
+            t_s: last.t_s,
+            position: last.position,
+            obstacle: map
+                .world
+                .nearest_wall(last.position)
+                .map_or(mavguide_core::ObstacleId(0), |(id, _)| id),
+        });
+    // The target track as the file saw it: one point per distinct target position.
+    let mut track: Vec<(f64, mavguide_core::Vec2)> = Vec::new();
+    for s in &flight.samples {
+        if track.last().map(|&(_, p)| p) != Some(s.target) {
+            track.push((s.t_s, s.target));
+        }
+    }
+    let target = if track.len() == 1 {
+        mavguide_sim::TargetTrack::Fixed(track[0].1)
+    } else {
+        mavguide_sim::TargetTrack::Track(track)
+    };
+    let view = mavguide_plot::FlightView {
+        samples: &flight.samples,
+        transitions: &flight.transitions,
+        collision,
+        target: &target,
+        label: None,
+    };
+    write_picture(&a.output, &a.picture, |opts, format| match a.kind {
+        PlotKind::Map => mavguide_plot::map_flight(&map.world, &view, opts, format),
+        PlotKind::Series => mavguide_plot::time_series(&view, Some(&map.world), opts, format),
+    })
+}
+
+fn aircraft_params(a: &AircraftArgs) -> Result<mavguide_mav6dof::MavParams, Failure> {
+    match &a.params {
+        None => Ok(mavguide_mav6dof::MavParams::default()),
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?;
+            mavguide_mav6dof::MavParams::from_toml_str(&text)
+                .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))
+        }
+    }
+}
+
+fn print_json(v: &impl serde::Serialize) {
+    println!("{}", serde_json::to_string_pretty(v).expect("json"));
+}
+
+fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
+    use mavguide_mav6dof::analysis;
+    let bad = |e: mavguide_mav6dof::Mav6DofError| Failure::Input(e.to_string());
+    match a.what {
+        AnalyzeWhat::Trim { speed, aircraft } => {
+            let p = aircraft_params(&aircraft)?;
+            let t = analysis::trim_level(&p, speed).map_err(bad)?;
+            if aircraft.json {
+                print_json(&t);
+            } else {
+                println!("level trim at {:.2} m/s:", t.speed_mps);
+                println!("  alpha     {:8.3} deg", t.alpha_deg);
+                println!("  elevator  {:8.3} deg", t.elevator_deg);
+                println!("  throttle  {:8.4}", t.throttle);
+                println!("  thrust    {:8.4} N", t.thrust_n);
+                println!("  CL        {:8.4}", t.cl);
+                println!("  CD        {:8.4}", t.cd);
+            }
+        }
+        AnalyzeWhat::Step {
+            yaw_rate,
+            duration,
+            plot,
+            aircraft,
+        } => {
+            let p = aircraft_params(&aircraft)?;
+            let r = analysis::step_response(&p, yaw_rate, duration).map_err(bad)?;
+            if let Some(path) = &plot {
+                write_step_plot(path, &r)?;
+            }
+            if aircraft.json {
+                let mut v = serde_json::to_value(&r).expect("json");
+                v.as_object_mut().expect("object").remove("series");
+                print_json(&v);
+            } else {
+                let ms =
+                    |x: Option<f64>| x.map_or("never".to_owned(), |s| format!("{:.1} ms", s * 1e3));
+                println!(
+                    "heading-rate step to {:.3} rad/s from level trim:",
+                    r.command_rps
+                );
+                println!("  rise to 90 % (heading rate) {}", ms(r.rise_time_90_s));
+                println!(
+                    "  rise to 90 % (body yaw rate) {}",
+                    ms(r.yaw_rate_rise_time_90_s)
+                );
+                println!(
+                    "  rise to 90 % (course rate)  {}",
+                    ms(r.course_rate_rise_time_90_s)
+                );
+                println!(
+                    "  overshoot                   {:.1} %",
+                    100.0 * r.overshoot_frac
+                );
+                println!("  max bank                    {:.1} deg", r.max_bank_deg);
+                println!("  max rudder                  {:.1} deg", r.max_rudder_deg);
+                println!(
+                    "  altitude band               {:.2} to {:.2} m",
+                    r.altitude_min_m, r.altitude_max_m
+                );
+                println!("  steady: heading rate {:.3} rad/s, bank {:.1} deg, alpha {:.2} deg, elevator {:.2} deg, airspeed {:.2} m/s",
+                    r.final_heading_rate_rps, r.final_bank_deg, r.final_alpha_deg, r.final_elevator_deg, r.final_airspeed_mps);
+            }
+        }
+        AnalyzeWhat::TurnCapability { speeds, aircraft } => {
+            let p = aircraft_params(&aircraft)?;
+            let rows = analysis::turn_capability(&p, &speeds).map_err(bad)?;
+            if aircraft.json {
+                print_json(&serde_json::json!({ "rows": rows }));
+            } else {
+                println!(
+                    "turn capability (Figure 4.2.1; formula with the 1/2 of the dynamic pressure):"
+                );
+                println!(
+                    "{:>9} {:>12} {:>14} {:>12} {:>16}",
+                    "speed m/s", "n max", "max rate rad/s", "min radius m", "sustained rad/s"
+                );
+                for r in rows {
+                    println!(
+                        "{:>9.1} {:>12.2} {:>14.2} {:>12.2} {:>16.2}",
+                        r.speed_mps,
+                        r.load_factor_max,
+                        r.max_turn_rate_rps,
+                        r.min_radius_m,
+                        r.sustained_turn_rate_rps
+                    );
+                }
+            }
+        }
+        AnalyzeWhat::Modes { speed, aircraft } => {
+            let p = aircraft_params(&aircraft)?;
+            let modes = analysis::modes(&p, speed).map_err(bad)?;
+            if aircraft.json {
+                print_json(&serde_json::json!({ "speed_mps": speed, "modes": modes }));
+            } else {
+                println!("open-loop modes about level trim at {speed:.2} m/s:");
+                for m in modes {
+                    println!("  {:<16} {:>9.3} {:>+9.3}i", m.name, m.re, m.im);
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The step response as a time series, through the plotting crate's flight view.
+fn write_step_plot(path: &Path, r: &mavguide_mav6dof::StepReport) -> Result<(), Failure> {
+    use mavguide_core::{Heading, State, Vec2, YawRate};
+    let mut heading = 0.0;
+    let mut last_t = 0.0;
+    let samples: Vec<mavguide_sim::Sample> = r
+        .series
+        .iter()
+        .map(|&(t, rate, bank_deg, altitude)| {
+            heading += rate * (t - last_t);
+            last_t = t;
+            mavguide_sim::Sample {
+                t_s: t,
+                position: Vec2::default(),
+                heading: Heading::from_radians(heading),
+                yaw_rate_cmd: YawRate::from_rps(r.command_rps),
+                yaw_rate: YawRate::from_rps(rate),
+                state: State::Straight,
+                processing: None,
+                target: Vec2::default(),
+                telemetry: mavguide_vehicle::Telemetry {
+                    altitude_m: Some(altitude),
+                    bank_rad: Some(bank_deg.to_radians()),
+                    ..Default::default()
+                },
+            }
+        })
+        .collect();
+    let target = mavguide_sim::TargetTrack::Fixed(Vec2::default());
+    let view = mavguide_plot::FlightView {
+        samples: &samples,
+        transitions: &[],
+        collision: None,
+        target: &target,
+        label: Some(format!("heading-rate step to {:.2} rad/s", r.command_rps)),
+    };
+    write_picture(path, &PictureArgs::default(), |opts, format| {
+        mavguide_plot::time_series(&view, None, opts, format)
+    })
+}
+
+fn gen(a: GenArgs) -> Result<(), Failure> {
+    let GenWhat::City(c) = a.what;
+    city(c)
+}
+
+fn city(c: CityArgs) -> Result<(), Failure> {
+    let preset: mavguide_gen::Preset = c.preset.parse().map_err(input)?;
+    let mut params = preset.params();
+    if let Some((w, h)) = c.area_size {
+        params.area_m = (w, h);
+    }
+    if let Some(w) = c.street_width {
+        params.street_width_m = w;
+    }
+    if let Some(n) = c.obstacles {
+        params.obstacles = n;
+    }
+    if let Some(s) = &c.segments {
+        params.segment_length_m = (s[0], s[1], s[2]);
+    }
+    if let Some(j) = c.jitter {
+        params.jitter_m = j;
+    }
+    let city = mavguide_gen::generate_city(&params, c.seed).map_err(input)?;
+    let text = mavguide_maps::write::to_geojson_local(&city.features, Some(city.properties()));
+    std::fs::write(&c.output, text)
+        .map_err(|e| Failure::Other(format!("{}: {e}", c.output.display())))?;
+    let (world, _) = mavguide_world::World::build(city.features.clone(), &Default::default())
+        .map_err(|e| Failure::Other(format!("generated map is invalid: {e}")))?;
+    let s = world.stats();
+    eprintln!(
+        "wrote {}: {} ({} buildings, {} wall segments, {:.1}/{:.1}/{:.1} m min/mean/max, seed {})",
+        c.output.display(),
+        preset.name(),
+        s.buildings,
+        s.obstacles,
+        s.min_segment_m,
+        s.mean_segment_m,
+        s.max_segment_m,
+        c.seed
+    );
+    Ok(())
 }

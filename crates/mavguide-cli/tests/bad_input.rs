@@ -241,21 +241,8 @@ fn unknown_option_and_bad_numbers_are_usage_errors() {
 }
 
 #[test]
-fn unimplemented_models_are_reported_not_faked() {
+fn unimplemented_guidance_is_reported_not_faked() {
     let map = examples().join("single-building.geojson");
-    let e = fails_with_2(&[
-        "run",
-        "--map",
-        map.to_str().unwrap(),
-        "--target",
-        "0,200",
-        "--vehicle",
-        "mav6dof",
-    ]);
-    assert!(
-        e.contains("mav6dof") && e.contains("not implemented"),
-        "{e}"
-    );
     let e = fails_with_2(&[
         "run",
         "--map",
@@ -269,6 +256,34 @@ fn unimplemented_models_are_reported_not_faked() {
         e.contains("enhanced") && e.contains("not implemented"),
         "{e}"
     );
+}
+
+#[test]
+fn kinematic_only_fields_are_refused_for_the_6dof_aircraft() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        examples().join("single-building.geojson"),
+        dir.path().join("m.geojson"),
+    )
+    .unwrap();
+    let s = write(
+        dir.path(),
+        "s.toml",
+        "map = \"m.geojson\"\n[target]\nposition = [0.0, 200.0]\n[vehicle]\nmodel = \"mav6dof\"\nyaw_time_constant_s = 0.1\n",
+    );
+    let e = fails_with_2(&["run", s.to_str().unwrap()]);
+    assert!(e.contains("yaw_time_constant_s"), "{e}");
+    let p = write(dir.path(), "bad-mav.toml", "[mass]\nmass_kg = -1.0\n");
+    let s = write(
+        dir.path(),
+        "p.toml",
+        &format!(
+            "map = \"m.geojson\"\n[target]\nposition = [0.0, 200.0]\n[vehicle]\nmodel = \"mav6dof\"\nparams = \"{}\"\n",
+            p.file_name().unwrap().to_str().unwrap()
+        ),
+    );
+    let e = fails_with_2(&["run", s.to_str().unwrap()]);
+    assert!(e.contains("mass"), "{e}");
 }
 
 #[test]

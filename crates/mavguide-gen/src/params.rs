@@ -26,7 +26,7 @@ pub struct ShapeMix {
 ///
 /// The city fills the rectangle `origin_m` .. `origin_m + area_m` less a clear border of
 /// `margin_m`: that rectangle is the intended batch area (the thesis starts flights every 25 m
-/// around its edge), reported in the GeoJSON properties as `"area"`; the walls' own bounding box
+/// around its edge), reported in the GeoJSON's top-level `"mavguide"` member as `"area"`; the walls' own bounding box
 /// is smaller by at least the margin.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CityParams {

@@ -16,7 +16,10 @@ pub use scenario::{
     GuidanceSpec, ScenarioBuild, ScenarioFile, ScenarioSource, SensorSpec, SimSpec, StartSpec,
     TargetSpec, VehicleSpec,
 };
-pub use trajectory::write_trajectory_csv;
+pub use trajectory::{
+    read_trajectory_csv, write_trajectory_csv, TrajectoryFile, AIRCRAFT_COLUMNS, BASE_COLUMNS,
+    EXTRA_COLUMNS,
+};
 
 use std::path::PathBuf;
 

@@ -3,6 +3,7 @@
 
 use crate::InputError;
 use mavguide_core::{Heading, SensorModel, ThesisParams, Vec2};
+use mavguide_mav6dof::MavParams;
 use mavguide_sim::{Guidance, Scenario, SimConfig, TargetTrack, VehicleModel};
 use mavguide_vehicle::{KinematicParams, Pose};
 use serde::Deserialize;
@@ -122,14 +123,19 @@ impl<'de> Deserialize<'de> for GuidanceSpec {
 #[derive(Debug, Clone, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleSpec {
-    /// `"kinematic"` (default).
+    /// `"kinematic"` (default) or `"mav6dof"`.
     pub model: Option<String>,
     /// m/s. Default 10.
     pub speed_mps: Option<f64>,
     /// Yaw-rate lag time constant, s. Default 0.04.
     pub yaw_time_constant_s: Option<f64>,
-    /// Yaw-rate command saturation, rad/s. Default 2.
+    /// Yaw-rate command saturation, rad/s. Default 2. Kinematic only.
     pub max_yaw_rate_rps: Option<f64>,
+    /// Altitude set-point of the 6-DOF aircraft's altitude hold, m. Default 10. `mav6dof` only.
+    pub altitude_m: Option<f64>,
+    /// A TOML file of 6-DOF aircraft parameters (see `docs/aircraft-model.md`), relative to the
+    /// scenario file; fields not given keep the thesis MAV's values. `mav6dof` only.
+    pub params: Option<PathBuf>,
 }
 
 /// `[sim]`.
@@ -209,10 +215,15 @@ impl ScenarioSource {
                 path: label,
                 message: e.to_string().trim_end().to_owned(),
             })?;
-        if let (Some(map), Some(path)) = (&file.map, &self.path) {
-            if map.is_relative() {
-                let base = path.parent().unwrap_or(Path::new("."));
-                file.map = Some(base.join(map));
+        if let Some(path) = &self.path {
+            let base = path.parent().unwrap_or(Path::new("."));
+            for p in [&mut file.map, &mut file.vehicle.params]
+                .into_iter()
+                .flatten()
+            {
+                if p.is_relative() {
+                    *p = base.join(&*p);
+                }
             }
         }
         Ok(file)
@@ -332,28 +343,56 @@ impl ScenarioFile {
                 ))
             }
         };
-        let vehicle = match self.vehicle.model.as_deref() {
+        let v = &self.vehicle;
+        let vehicle = match v.model.as_deref() {
             None | Some("kinematic") => {
+                if v.altitude_m.is_some() || v.params.is_some() {
+                    return Err(field(
+                        "vehicle",
+                        "`altitude_m` and `params` are for the `mav6dof` model; the kinematic aircraft is planar".into(),
+                    ));
+                }
                 let d = KinematicParams::default();
                 VehicleModel::Kinematic(KinematicParams {
-                    speed_mps: self.vehicle.speed_mps.unwrap_or(d.speed_mps),
-                    yaw_time_constant_s: self
-                        .vehicle
-                        .yaw_time_constant_s
-                        .unwrap_or(d.yaw_time_constant_s),
-                    max_yaw_rate_rps: self.vehicle.max_yaw_rate_rps.unwrap_or(d.max_yaw_rate_rps),
+                    speed_mps: v.speed_mps.unwrap_or(d.speed_mps),
+                    yaw_time_constant_s: v.yaw_time_constant_s.unwrap_or(d.yaw_time_constant_s),
+                    max_yaw_rate_rps: v.max_yaw_rate_rps.unwrap_or(d.max_yaw_rate_rps),
                 })
             }
             Some("mav6dof") => {
-                return Err(field(
-                    "vehicle.model",
-                    "the `mav6dof` aircraft is not implemented yet; use `kinematic`".into(),
-                ))
+                if v.yaw_time_constant_s.is_some() || v.max_yaw_rate_rps.is_some() {
+                    return Err(field(
+                        "vehicle",
+                        "`yaw_time_constant_s` and `max_yaw_rate_rps` are for the `kinematic` model; the 6-DOF aircraft's yaw loop is set in its `params` file".into(),
+                    ));
+                }
+                let mut p = match &v.params {
+                    None => MavParams::default(),
+                    Some(path) => {
+                        let text =
+                            std::fs::read_to_string(path).map_err(|source| InputError::Io {
+                                path: path.clone(),
+                                source,
+                            })?;
+                        MavParams::from_toml_str(&text).map_err(|e| InputError::Parse {
+                            path: path.clone(),
+                            message: e.to_string(),
+                        })?
+                    }
+                };
+                if let Some(speed) = v.speed_mps {
+                    p.autopilot.speed_mps = speed;
+                }
+                if let Some(h) = v.altitude_m {
+                    p.autopilot.altitude_m = h;
+                }
+                p.validate().map_err(|e| field("vehicle", e.to_string()))?;
+                VehicleModel::Mav6dof(Box::new(p))
             }
             Some(other) => {
                 return Err(field(
                     "vehicle.model",
-                    format!("unknown model `{other}`; expected `kinematic`"),
+                    format!("unknown model `{other}`; expected `kinematic` or `mav6dof`"),
                 ))
             }
         };

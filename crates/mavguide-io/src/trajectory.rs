@@ -1,27 +1,45 @@
-//! DESIGN.md's `--trajectory FILE.csv`: one row per simulation step.
+//! DESIGN.md's `--trajectory FILE.csv`: one row per simulation step, and reading it back for
+//! `mavguide plot`.
 
 use crate::InputError;
-use mavguide_sim::Sample;
+use mavguide_core::{Heading, ObstacleId, State, Vec2, YawRate};
+use mavguide_sim::{FlightResult, Sample, TransitionRecord};
+use mavguide_vehicle::Telemetry;
 use std::io::Write;
 use std::path::Path;
 
-/// The header row; the first seven columns are DESIGN.md's, the rest are extensions.
-pub const HEADER: &str = "t_s,east_m,north_m,heading_deg,yaw_rate_cmd_rps,yaw_rate_rps,state,target_east_m,target_north_m,obstacle";
+/// DESIGN.md's first seven columns.
+pub const BASE_COLUMNS: &str = "t_s,east_m,north_m,heading_deg,yaw_rate_cmd_rps,yaw_rate_rps,state";
+/// The columns a 6-DOF flight adds (DESIGN.md), after the base ones.
+pub const AIRCRAFT_COLUMNS: &str =
+    "altitude_m,speed_mps,bank_deg,pitch_deg,alpha_deg,elevator_deg,rudder_deg,throttle";
+/// mavguide's extensions, last: the target, the obstacle being processed, and on the last row
+/// how the flight ended (`reached`, `collided`, `timeout`).
+pub const EXTRA_COLUMNS: &str = "target_east_m,target_north_m,obstacle,event";
 
-/// Writes `samples` to `path` as CSV.
-pub fn write_trajectory_csv(path: &Path, samples: &[Sample]) -> Result<(), InputError> {
+fn has_aircraft_columns(samples: &[Sample]) -> bool {
+    samples.iter().any(|s| s.telemetry.altitude_m.is_some())
+}
+
+/// Writes the flight's samples (recorded with `SimConfig::record_trajectory`) to `path`.
+pub fn write_trajectory_csv(path: &Path, result: &FlightResult) -> Result<(), InputError> {
     let io = |source| InputError::Io {
         path: path.to_owned(),
         source,
     };
     let file = std::fs::File::create(path).map_err(io)?;
     let mut w = std::io::BufWriter::new(file);
-    writeln!(w, "{HEADER}").map_err(io)?;
-    for s in samples {
-        let obstacle = s.processing.map(|id| id.0.to_string()).unwrap_or_default();
-        writeln!(
+    let aircraft = has_aircraft_columns(&result.trajectory);
+    if aircraft {
+        writeln!(w, "{BASE_COLUMNS},{AIRCRAFT_COLUMNS},{EXTRA_COLUMNS}").map_err(io)?;
+    } else {
+        writeln!(w, "{BASE_COLUMNS},{EXTRA_COLUMNS}").map_err(io)?;
+    }
+    let last = result.trajectory.len().saturating_sub(1);
+    for (i, s) in result.trajectory.iter().enumerate() {
+        write!(
             w,
-            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{},{:.6},{:.6},{}",
+            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{}",
             s.t_s,
             s.position.east,
             s.position.north,
@@ -29,11 +47,159 @@ pub fn write_trajectory_csv(path: &Path, samples: &[Sample]) -> Result<(), Input
             s.yaw_rate_cmd.rps(),
             s.yaw_rate.rps(),
             s.state.name(),
-            s.target.east,
-            s.target.north,
-            obstacle
+        )
+        .map_err(io)?;
+        if aircraft {
+            let t = &s.telemetry;
+            let deg =
+                |x: Option<f64>| x.map_or(String::new(), |v| format!("{:.4}", v.to_degrees()));
+            let num = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.4}"));
+            write!(
+                w,
+                ",{},{},{},{},{},{},{},{}",
+                num(t.altitude_m),
+                num(t.airspeed_mps),
+                deg(t.bank_rad),
+                deg(t.pitch_rad),
+                deg(t.alpha_rad),
+                deg(t.elevator_rad),
+                deg(t.rudder_rad),
+                num(t.throttle)
+            )
+            .map_err(io)?;
+        }
+        let obstacle = s.processing.map(|id| id.0.to_string()).unwrap_or_default();
+        let event = if i == last { result.outcome.name() } else { "" };
+        writeln!(
+            w,
+            ",{:.6},{:.6},{},{}",
+            s.target.east, s.target.north, obstacle, event
         )
         .map_err(io)?;
     }
     w.flush().map_err(io)
+}
+
+/// A flight read back from a trajectory CSV.
+#[derive(Debug, Clone)]
+pub struct TrajectoryFile {
+    /// Every row.
+    pub samples: Vec<Sample>,
+    /// State changes, derived from the `state` column (the first row is the start-up one).
+    pub transitions: Vec<TransitionRecord>,
+    /// The `event` of the last row, if any (`reached`, `collided`, `timeout`).
+    pub outcome: Option<String>,
+}
+
+/// Reads a trajectory CSV written by `mavguide run --trajectory`. Columns are found by name, so
+/// files with more columns (or without the extensions) read too.
+pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
+    let text = std::fs::read_to_string(path).map_err(|source| InputError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    let bad = |line: usize, message: String| InputError::Parse {
+        path: path.to_owned(),
+        message: format!("line {line}: {message}"),
+    };
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or_else(|| bad(1, "empty file".into()))?
+        .split(',')
+        .map(str::trim)
+        .collect();
+    let col = |name: &str| header.iter().position(|h| *h == name);
+    let need = |name: &str| col(name).ok_or_else(|| bad(1, format!("no `{name}` column")));
+    let (ct, ce, cn, ch, cc, cr, cs) = (
+        need("t_s")?,
+        need("east_m")?,
+        need("north_m")?,
+        need("heading_deg")?,
+        need("yaw_rate_cmd_rps")?,
+        need("yaw_rate_rps")?,
+        need("state")?,
+    );
+    let (cte, ctn, co, cev) = (
+        col("target_east_m"),
+        col("target_north_m"),
+        col("obstacle"),
+        col("event"),
+    );
+    let aircraft: Vec<Option<usize>> = AIRCRAFT_COLUMNS.split(',').map(col).collect();
+    let mut samples = Vec::new();
+    let mut transitions: Vec<TransitionRecord> = Vec::new();
+    let mut outcome = None;
+    for (i, line) in lines.enumerate() {
+        let n = i + 2;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').map(str::trim).collect();
+        let num = |c: usize, name: &str| -> Result<f64, InputError> {
+            f.get(c)
+                .and_then(|v| v.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(n, format!("`{name}` is not a finite number")))
+        };
+        let opt = |c: Option<usize>| -> Option<f64> {
+            c.and_then(|c| f.get(c)).and_then(|v| v.parse::<f64>().ok())
+        };
+        let state_name = f.get(cs).copied().unwrap_or("");
+        let state = State::from_name(state_name)
+            .ok_or_else(|| bad(n, format!("unknown state `{state_name}`")))?;
+        let position = Vec2::new(num(ce, "east_m")?, num(cn, "north_m")?);
+        let heading = Heading::from_degrees(num(ch, "heading_deg")?);
+        let t_s = num(ct, "t_s")?;
+        let target = match (opt(cte), opt(ctn)) {
+            (Some(e), Some(nn)) => Vec2::new(e, nn),
+            _ => Vec2::default(),
+        };
+        let deg = |k: usize| opt(aircraft[k]).map(f64::to_radians);
+        let telemetry = Telemetry {
+            altitude_m: opt(aircraft[0]),
+            airspeed_mps: opt(aircraft[1]),
+            bank_rad: deg(2),
+            pitch_rad: deg(3),
+            alpha_rad: deg(4),
+            elevator_rad: deg(5),
+            rudder_rad: deg(6),
+            throttle: opt(aircraft[7]),
+        };
+        let prev = samples.last().map(|s: &Sample| s.state);
+        if prev != Some(state) {
+            transitions.push(TransitionRecord {
+                t_s,
+                from: prev,
+                to: state,
+                position,
+                heading,
+            });
+        }
+        if let Some(e) = cev.and_then(|c| f.get(c)).filter(|e| !e.is_empty()) {
+            outcome = Some((*e).to_owned());
+        }
+        samples.push(Sample {
+            t_s,
+            position,
+            heading,
+            yaw_rate_cmd: YawRate::from_rps(num(cc, "yaw_rate_cmd_rps")?),
+            yaw_rate: YawRate::from_rps(num(cr, "yaw_rate_rps")?),
+            state,
+            processing: co
+                .and_then(|c| f.get(c))
+                .and_then(|v| v.parse::<u32>().ok())
+                .map(ObstacleId),
+            target,
+            telemetry,
+        });
+    }
+    if samples.is_empty() {
+        return Err(bad(2, "no rows".into()));
+    }
+    Ok(TrajectoryFile {
+        samples,
+        transitions,
+        outcome,
+    })
 }

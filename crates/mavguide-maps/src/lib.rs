@@ -63,6 +63,11 @@ pub struct LoadedMap {
     pub frame: Frame,
     /// How many geometries were skipped for not being buildings or walls (Points etc.).
     pub skipped_geometries: usize,
+    /// The area the map was made for, from a local-frame file's top-level foreign member
+    /// `"mavguide": {"area": [west, south, east, north]}` (as `mavguide gen city` writes it): the
+    /// default area of a batch. (Not `"properties"`: the `geojson` crate does not keep a
+    /// collection-level `properties` member.)
+    pub area: Option<mavguide_world::Bounds>,
 }
 
 /// Why map text could not be read (no file path: see [`MapFileError`] for that).
@@ -356,10 +361,43 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
         },
     )?;
     warnings.extend(build_warnings);
+    let area = match (&frame, declared_area(foreign.as_ref())?) {
+        (Frame::Local, Some(b)) => Some(b),
+        _ => None,
+    };
     Ok(LoadedMap {
         world,
         warnings,
         frame,
         skipped_geometries: skipped.len(),
+        area,
     })
+}
+
+/// `"mavguide": {"area": [w, s, e, n]}` at the top level, checked.
+fn declared_area(
+    foreign: Option<&JsonObject>,
+) -> Result<Option<mavguide_world::Bounds>, GeoJsonError> {
+    let Some(area) = foreign
+        .and_then(|m| m.get("mavguide"))
+        .and_then(|p| p.get("area"))
+    else {
+        return Ok(None);
+    };
+    let bad = || {
+        GeoJsonError::Parse(format!("mavguide.area must be [west, south, east, north] in metres with west < east and south < north, got {area}"))
+    };
+    let v: Vec<f64> = area
+        .as_array()
+        .ok_or_else(bad)?
+        .iter()
+        .map(|x| x.as_f64().filter(|f| f.is_finite()).ok_or_else(bad))
+        .collect::<Result<_, _>>()?;
+    match v[..] {
+        [w, s, e, n] if w < e && s < n => Ok(Some(mavguide_world::Bounds {
+            min: Vec2::new(w, s),
+            max: Vec2::new(e, n),
+        })),
+        _ => Err(bad()),
+    }
 }

@@ -15,13 +15,13 @@ use serde_json::{Map, Value};
 
 /// Writes `features` as a local-frame GeoJSON `FeatureCollection` (see the module docs).
 ///
-/// `properties`, if given, is written as the collection's top-level `"properties"` foreign
+/// `properties`, if given, is written as the collection's top-level `"mavguide"` foreign
 /// member (e.g. a generated city's `"area": [west, south, east, north]` and seed); its keys come
 /// out sorted.
 pub fn to_geojson_local(features: &[MapFeature], properties: Option<Map<String, Value>>) -> String {
     let mut out = String::from("{\"type\":\"FeatureCollection\",\"frame\":\"local\"");
     if let Some(props) = properties {
-        out.push_str(",\"properties\":");
+        out.push_str(",\"mavguide\":");
         out.push_str(&Value::Object(props).to_string());
     }
     out.push_str(",\"features\":[");

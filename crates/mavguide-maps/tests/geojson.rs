@@ -201,3 +201,15 @@ fn osm_and_unknown_extensions_are_unsupported() {
     .unwrap_err();
     assert!(matches!(e, MapFileError::Io { .. }));
 }
+
+#[test]
+fn a_declared_area_is_read_from_the_collection_properties() {
+    let text = r#"{"type":"FeatureCollection","frame":"local","mavguide":{"area":[-200.0,-200.0,200.0,200.0]},"features":[
+{"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[0,0],[10,0],[10,10],[0,10],[0,0]]]}}]}"#;
+    let m = mavguide_maps::parse_geojson(text, &Default::default()).unwrap();
+    let area = m.area.expect("area");
+    assert_eq!((area.min.east, area.max.north), (-200.0, 200.0));
+    let bad = text.replace("[-200.0,-200.0,200.0,200.0]", "[5, 0, 1, 2]");
+    let e = mavguide_maps::parse_geojson(&bad, &Default::default()).unwrap_err();
+    assert!(e.to_string().contains("mavguide.area"), "{e}");
+}

@@ -21,6 +21,7 @@ use mavguide_core::geometry::point_segment_distance;
 use mavguide_core::{
     Automaton, GuidanceInput, Heading, ObstacleId, SensorModel, State, ThesisParams, Vec2, YawRate,
 };
+use mavguide_mav6dof::{Mav6Dof, MavParams};
 use mavguide_sensors::{RangeSensors, SensorConfig};
 use mavguide_vehicle::{Kinematic, KinematicParams, Pose, Telemetry, Vehicle};
 use mavguide_world::World;
@@ -33,10 +34,13 @@ pub enum Guidance {
 }
 
 /// Which aircraft model is flown.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum VehicleModel {
     /// Constant speed, first-order yaw-rate lag.
     Kinematic(KinematicParams),
+    /// The thesis's nonlinear 6-DOF MAV with its inner loops (Appendix A.1, section 4), started
+    /// trimmed in level flight at its speed and altitude set-points.
+    Mav6dof(Box<MavParams>),
 }
 
 /// Time step, limits and the judging radii.
@@ -231,6 +235,10 @@ pub fn validate(world: &World, scenario: &Scenario) -> Result<(), ScenarioError>
                 ));
             }
         }
+        VehicleModel::Mav6dof(p) => {
+            p.validate()
+                .map_err(|e| err("vehicle", format!("6-DOF parameters: {e}")))?;
+        }
     }
     let Guidance::Thesis(p) = &s.guidance;
     let mut p = *p;
@@ -297,8 +305,12 @@ fn check_free(
 /// Flies `scenario` over `world` and judges the flight. Validates first.
 pub fn fly(world: &World, scenario: &Scenario) -> Result<FlightResult, ScenarioError> {
     validate(world, scenario)?;
-    let mut vehicle: Box<dyn Vehicle> = match scenario.vehicle {
-        VehicleModel::Kinematic(p) => Box::new(Kinematic::new(p, scenario.start)),
+    let mut vehicle: Box<dyn Vehicle> = match &scenario.vehicle {
+        VehicleModel::Kinematic(p) => Box::new(Kinematic::new(*p, scenario.start)),
+        VehicleModel::Mav6dof(p) => Box::new(
+            Mav6Dof::trimmed(**p, scenario.start)
+                .map_err(|e| err("vehicle", format!("cannot start the 6-DOF aircraft: {e}")))?,
+        ),
     };
     Ok(fly_vehicle(world, scenario, vehicle.as_mut()))
 }

@@ -1,0 +1,206 @@
+//! The 6-DOF aircraft through the command line: the examples flown with `--vehicle mav6dof`, and
+//! `mavguide analyze` (issue 3's "Done when").
+
+use assert_cmd::Command;
+use serde_json::Value;
+use std::path::PathBuf;
+
+fn examples() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = Command::cargo_bin("mavguide")
+        .unwrap()
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "mavguide {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn states(v: &Value) -> Vec<String> {
+    v["transitions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["to"].as_str().unwrap().to_owned())
+        .collect()
+}
+
+/// Issue 3: the Figure 3.4.6 example flown with `mav6dof` still reaches the target with the same
+/// state sequence.
+#[test]
+fn single_building_with_the_6dof_aircraft_keeps_the_narrative() {
+    let s = examples().join("single-building.toml");
+    let v = json(&["run", s.to_str().unwrap(), "--vehicle", "mav6dof", "--json"]);
+    assert_eq!(v["outcome"], "reached", "{v:#}");
+    let s = states(&v);
+    assert_eq!(
+        s[..7],
+        [
+            "STRAIGHT",
+            "MAX_TURN",
+            "HOLD_ALONG_OBS",
+            "STRAIGHT",
+            "HEAD_TO_CORNER",
+            "TARGET_HOLD",
+            "STRAIGHT"
+        ],
+        "{s:?}"
+    );
+    assert!(
+        s[7..].iter().all(|x| x == "TARGET_HOLD" || x == "STRAIGHT"),
+        "{s:?}"
+    );
+}
+
+#[test]
+fn set_environment_with_the_6dof_aircraft_reaches_the_moving_target() {
+    let s = examples().join("set-environment.toml");
+    let v = json(&["run", s.to_str().unwrap(), "--vehicle", "mav6dof", "--json"]);
+    assert_eq!(v["outcome"], "reached", "{v:#}");
+}
+
+#[test]
+fn a_6dof_trajectory_has_the_aircraft_columns_and_holds_altitude() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("t.csv");
+    let s = examples().join("single-building.toml");
+    json(&[
+        "run",
+        s.to_str().unwrap(),
+        "--vehicle",
+        "mav6dof",
+        "--json",
+        "--trajectory",
+        csv.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert_eq!(
+        header[..15],
+        [
+            "t_s",
+            "east_m",
+            "north_m",
+            "heading_deg",
+            "yaw_rate_cmd_rps",
+            "yaw_rate_rps",
+            "state",
+            "altitude_m",
+            "speed_mps",
+            "bank_deg",
+            "pitch_deg",
+            "alpha_deg",
+            "elevator_deg",
+            "rudder_deg",
+            "throttle"
+        ]
+    );
+    let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+    let mut max_bank: f64 = 0.0;
+    for line in text.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let h: f64 = f[7].parse().unwrap();
+        lo = lo.min(h);
+        hi = hi.max(h);
+        max_bank = max_bank.max(f[9].parse::<f64>().unwrap().abs());
+    }
+    // The thesis's band (section 4): 8 to 14 m about the 10 m set-point.
+    assert!(lo >= 8.0 && hi <= 14.0, "altitude {lo}..{hi}");
+    assert!(max_bank > 20.0, "the turns bank the aircraft: {max_bank}");
+}
+
+#[test]
+fn analyze_trim_at_10_m_per_s() {
+    let v = json(&["analyze", "trim", "--speed", "10", "--json"]);
+    for (key, want, tol) in [
+        ("alpha_deg", 1.87, 0.02),
+        ("elevator_deg", 0.56, 0.02),
+        ("throttle", 0.456, 0.005),
+        ("thrust_n", 0.109, 0.002),
+        ("cl", 0.265, 0.002),
+        ("cd", 0.0595, 0.001),
+    ] {
+        let got = v[key].as_f64().unwrap_or_else(|| panic!("{key} in {v:#}"));
+        assert!((got - want).abs() <= tol, "{key}: {got} vs {want}");
+    }
+}
+
+#[test]
+fn analyze_step_gives_the_thesis_40_ms_yaw_response() {
+    let v = json(&["analyze", "step", "--yaw-rate", "1.25", "--json"]);
+    let rise = v["rise_time_90_s"].as_f64().unwrap();
+    assert!((0.030..=0.060).contains(&rise), "rise {rise}");
+    for key in [
+        "overshoot_frac",
+        "max_bank_deg",
+        "altitude_min_m",
+        "altitude_max_m",
+    ] {
+        assert!(v[key].is_number(), "{key}: {v:#}");
+    }
+    let (lo, hi) = (
+        v["altitude_min_m"].as_f64().unwrap(),
+        v["altitude_max_m"].as_f64().unwrap(),
+    );
+    assert!(lo >= 8.0 && hi <= 14.0, "{lo}..{hi}");
+}
+
+#[test]
+fn analyze_turn_capability_has_figure_4_2_1_rows() {
+    let v = json(&["analyze", "turn-capability", "--speeds", "4,10", "--json"]);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    // Section 9 of the aircraft spec: with the 1/2, 2.11 rad/s at 4 m/s and 8.03 at 10 m/s.
+    assert!((rows[0]["max_turn_rate_rps"].as_f64().unwrap() - 2.11).abs() < 0.01);
+    assert!((rows[1]["max_turn_rate_rps"].as_f64().unwrap() - 8.03).abs() < 0.01);
+    for r in rows {
+        for key in [
+            "speed_mps",
+            "max_turn_rate_rps",
+            "min_radius_m",
+            "sustained_turn_rate_rps",
+        ] {
+            assert!(r[key].is_number(), "{key}: {r:#}");
+        }
+    }
+    // The thesis's "2 rad/s usable" at 10 m/s.
+    let sustained = rows[1]["sustained_turn_rate_rps"].as_f64().unwrap();
+    assert!((1.9..=2.4).contains(&sustained), "{sustained}");
+}
+
+#[test]
+fn analyze_modes_lists_the_classical_modes() {
+    let v = json(&["analyze", "modes", "--speed", "10", "--json"]);
+    let names: Vec<&str> = v["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    for want in ["short_period", "phugoid", "roll", "dutch_roll", "spiral"] {
+        assert!(names.contains(&want), "{names:?}");
+    }
+}
+
+#[test]
+fn analyze_rejects_a_bad_speed_with_exit_2() {
+    let out = Command::cargo_bin("mavguide")
+        .unwrap()
+        .args(["analyze", "trim", "--speed", "-3"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+}

@@ -1,0 +1,234 @@
+//! The closed-loop aircraft: model + inner loops + state, stepped by RK4, flown by a
+//! heading-rate command through mavguide's [`Vehicle`] trait.
+
+use mavguide_core::{Heading, Vec2, YawRate};
+use mavguide_vehicle::{Pose, Telemetry, Vehicle};
+use thiserror::Error;
+
+use crate::aero::AirData;
+use crate::control::{InnerLoops, LoopSignals};
+use crate::dynamics::{course_rate, effective_rudder, Inputs, State};
+use crate::integrator::rk4_step;
+use crate::math::euler_from_quat;
+use crate::model::Model;
+use crate::params::{MavParams, ParamError};
+use crate::trim::TrimError;
+
+/// Why an aircraft or an analysis could not be set up.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum Mav6DofError {
+    /// Invalid parameters.
+    #[error(transparent)]
+    Params(#[from] ParamError),
+    /// No trim at the requested condition.
+    #[error(transparent)]
+    Trim(#[from] TrimError),
+    /// An argument of an analysis is out of range.
+    #[error("argument `{name}` = {value} is invalid: {requirement}")]
+    Argument {
+        /// Argument name.
+        name: &'static str,
+        /// Value given.
+        value: f64,
+        /// What it must be.
+        requirement: &'static str,
+    },
+}
+
+/// The 6-DOF MIT MAV with its inner loops.
+///
+/// The pose heading is the **course** (heading of the velocity over ground), and
+/// [`Vehicle::yaw_rate`] its rate: that is what carries the aircraft towards or away from walls,
+/// and what the heading-rate command ψ̇_c asks for (in a steady turn course rate, Euler yaw rate
+/// and command coincide).
+///
+/// ```
+/// use mavguide_mav6dof::{Mav6Dof, MavParams};
+/// use mavguide_vehicle::{Pose, Vehicle};
+/// use mavguide_core::{Heading, Vec2, YawRate};
+/// let pose = Pose { position: Vec2::new(0.0, 0.0), heading: Heading::NORTH };
+/// let mut mav = Mav6Dof::trimmed(MavParams::default(), pose).unwrap();
+/// for _ in 0..100 { mav.advance(YawRate::ZERO, 0.01); }
+/// assert!((mav.pose().position.north - 10.0).abs() < 1e-3); // 10 m/s for 1 s
+/// assert!((mav.telemetry().altitude_m.unwrap() - 10.0).abs() < 1e-6);
+/// ```
+#[derive(Clone, Debug)]
+pub struct Mav6Dof {
+    model: Model,
+    loops: InnerLoops,
+    state: State,
+    time_s: f64,
+    cmd_rps: f64,
+    elevator_ff_rad: f64,
+}
+
+impl Mav6Dof {
+    /// The aircraft trimmed in level flight at `pose` at the autopilot's speed and altitude
+    /// set-points (10 m/s, 10 m by default), flying along the pose heading.
+    pub fn trimmed(params: MavParams, pose: Pose) -> Result<Self, Mav6DofError> {
+        let model = Model::new(params)?;
+        let loops = InnerLoops::new(&model)?;
+        let ap = params.autopilot;
+        let state = loops.trim().state(
+            pose.position.north,
+            pose.position.east,
+            ap.altitude_m,
+            pose.heading.radians(),
+        );
+        Ok(Self::assemble(model, loops, state))
+    }
+
+    /// The aircraft in an arbitrary initial state (the loops still trim at the set-point).
+    pub fn with_state(params: MavParams, state: State) -> Result<Self, Mav6DofError> {
+        let model = Model::new(params)?;
+        let loops = InnerLoops::new(&model)?;
+        Ok(Self::assemble(model, loops, state))
+    }
+
+    fn assemble(model: Model, loops: InnerLoops, state: State) -> Self {
+        let elevator_ff_rad = loops.elevator_feedforward_rad(&model, 0.0);
+        Self {
+            model,
+            loops,
+            state,
+            time_s: 0.0,
+            cmd_rps: 0.0,
+            elevator_ff_rad,
+        }
+    }
+
+    /// The model (validated parameters and derived constants).
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The inner loops.
+    pub fn loops(&self) -> &InnerLoops {
+        &self.loops
+    }
+
+    /// The full state.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// Simulated time since construction, s.
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    /// The heading-rate command now held (after the limit), rad/s.
+    pub fn heading_rate_cmd_rps(&self) -> f64 {
+        self.cmd_rps
+    }
+
+    /// Euler angles (φ, θ, ψ), rad.
+    pub fn euler(&self) -> (f64, f64, f64) {
+        euler_from_quat(&self.state.quaternion)
+    }
+
+    /// Air data (airspeed, α, β).
+    pub fn air_data(&self) -> AirData {
+        AirData::new(&self.state.velocity_body)
+    }
+
+    /// Sets the heading-rate command held from now on.
+    pub fn set_command(&mut self, heading_rate_cmd_rps: f64) {
+        let cmd = InnerLoops::limit_command(&self.model, heading_rate_cmd_rps);
+        if cmd != self.cmd_rps {
+            self.cmd_rps = cmd;
+            self.elevator_ff_rad = self.loops.elevator_feedforward_rad(&self.model, cmd);
+        }
+    }
+
+    /// The inputs the loops would hold over a step starting now, with their signals.
+    pub fn current_inputs(&self) -> (Inputs, LoopSignals) {
+        self.loops
+            .inputs(&self.model, &self.state, self.cmd_rps, self.elevator_ff_rad)
+    }
+
+    /// Heading rate over ground χ̇ now, rad/s, positive right.
+    pub fn course_rate_rps(&self) -> f64 {
+        course_rate(&self.model, &self.state, &self.current_inputs().0)
+    }
+
+    /// Euler yaw rate ψ̇ = (q·sinφ + r·cosφ)/cosθ now, rad/s.
+    pub fn euler_yaw_rate_rps(&self) -> f64 {
+        let (phi, theta, _) = self.euler();
+        let [_, q, r] = self.state.rates_body;
+        (q * phi.sin() + r * phi.cos()) / theta.cos()
+    }
+
+    /// One integration step of length `h` s with the held command (ignored unless `h` is
+    /// finite and positive).
+    pub fn step(&mut self, h: f64) {
+        if !(h.is_finite() && h > 0.0) {
+            return;
+        }
+        let (inputs, _) = self.current_inputs();
+        self.state = rk4_step(&self.model, &self.state, &inputs, h);
+        self.time_s += h;
+    }
+
+    /// Flies `dt_s` seconds with `heading_rate_cmd_rps` held: whole internal steps, then one
+    /// shorter step for the remainder (remainders below 1 ns are dropped).
+    pub fn fly(&mut self, heading_rate_cmd_rps: f64, dt_s: f64) {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return;
+        }
+        self.set_command(heading_rate_cmd_rps);
+        let h = self.model.params().integrator.step_s;
+        let n = (dt_s / h + 1e-9).floor();
+        for _ in 0..n as u64 {
+            self.step(h);
+        }
+        let rest = dt_s - n * h;
+        if rest > 1e-9 {
+            self.step(rest);
+        }
+    }
+}
+
+impl Vehicle for Mav6Dof {
+    fn pose(&self) -> Pose {
+        let vn = self.state.velocity_ned();
+        let course = if vn[0] * vn[0] + vn[1] * vn[1] > 1e-12 {
+            vn[1].atan2(vn[0])
+        } else {
+            self.euler().2
+        };
+        Pose {
+            position: Vec2::new(self.state.position_ned[1], self.state.position_ned[0]),
+            heading: Heading::from_radians(course),
+        }
+    }
+
+    fn yaw_rate(&self) -> YawRate {
+        YawRate::from_rps(self.course_rate_rps())
+    }
+
+    fn speed_mps(&self) -> f64 {
+        let vn = self.state.velocity_ned();
+        (vn[0] * vn[0] + vn[1] * vn[1]).sqrt()
+    }
+
+    fn advance(&mut self, yaw_rate_cmd: YawRate, dt_s: f64) {
+        self.fly(yaw_rate_cmd.rps(), dt_s);
+    }
+
+    fn telemetry(&self) -> Telemetry {
+        let (phi, theta, _) = self.euler();
+        let air = self.air_data();
+        let (inputs, _) = self.current_inputs();
+        Telemetry {
+            altitude_m: Some(self.state.altitude()),
+            airspeed_mps: Some(air.airspeed),
+            bank_rad: Some(phi),
+            pitch_rad: Some(theta),
+            alpha_rad: Some(air.alpha),
+            elevator_rad: Some(inputs.elevator_rad),
+            rudder_rad: Some(effective_rudder(&self.model, &self.state)),
+            throttle: Some(inputs.throttle),
+        }
+    }
+}

@@ -1,0 +1,43 @@
+//! The nonlinear 6-DOF MIT micro air vehicle of R. J. Dailey's 2002 thesis (Appendix A.1,
+//! section 4), with its inner loops, trim and analyses, as specified in
+//! `shared/spec/mav6dof-model.md`.
+//!
+//! * [`params`]: every number (Table A.1.1 derivatives, geometry, mass, inertias, thrust,
+//!   servo, loop gains, integrator step), defaults = the spec, TOML loading, validation.
+//! * [`model`]: validated parameters plus derived constants.
+//! * [`aero`], [`propulsion`]: the force and moment build-up.
+//! * [`dynamics`]: the 17-state rigid body (Beard & McLain, quaternion attitude).
+//! * [`integrator`]: fixed-step RK4 with held inputs.
+//! * [`control`]: altitude, speed and heading-rate inner loops.
+//! * [`trim`]: level flight and coordinated turns by Newton.
+//! * [`aircraft`]: [`Mav6Dof`], the closed-loop aircraft implementing
+//!   [`mavguide_vehicle::Vehicle`]; the command is a heading rate ψ̇_c, positive right.
+//! * [`analysis`]: trim report, step response, turn capability, open-loop modes.
+//!
+//! Deterministic: no randomness, no threads, no clocks.
+//!
+//! ```
+//! use mavguide_mav6dof::{analysis, MavParams};
+//! let t = analysis::trim_level(&MavParams::default(), 10.0).unwrap();
+//! assert!((t.alpha_deg - 1.87).abs() < 0.02 && (t.elevator_deg - 0.56).abs() < 0.02);
+//! ```
+#![deny(missing_docs)]
+
+pub mod aero;
+pub mod aircraft;
+pub mod analysis;
+pub mod control;
+pub mod dynamics;
+pub mod integrator;
+pub mod math;
+pub mod model;
+pub mod params;
+pub mod propulsion;
+pub mod trim;
+
+pub use aircraft::{Mav6Dof, Mav6DofError};
+pub use analysis::{
+    modes, step_response, trim_level, turn_capability, Mode, StepReport, TrimReport, TurnRow,
+};
+pub use model::Model;
+pub use params::{MavParams, ParamError};

@@ -1,0 +1,249 @@
+//! mavguide-plot: the pictures of R. J. Dailey's thesis (MIT, 2002), drawn from mavguide's
+//! flights, as SVG or PNG, in pure Rust.
+//!
+//! | function | picture | thesis |
+//! | --- | --- | --- |
+//! | [`map_flight`] | the map (buildings filled, walls drawn, optionally the wall segments' endpoints as small circles), one flight over it: start as an open circle, target as a star (a moving target's track dashed, the star where it was at the end), the trajectory, the state numbers 0..4 written at every transition, a collision as an "x" | Figure 3.4.6 (single building, numbered transitions); Figure 5.1.1 with [`PlotOptions::show_endpoints`]; Figures 5.2.2a/b and 5.2.3a/b (a failed run, then the close-up with [`PlotOptions::zoom`]) |
+//! | [`batch_map`] | every run of a batch over the map: reached runs in blue, collided ones in red ending in a red "x", timeouts in orange, starts as stars, a legend with the counts | Figures 5.1.2 and 5.1.4 |
+//! | [`time_series`] | stacked panels sharing the time axis: heading, commanded and actual yaw rate, the automaton's state (step plot, named ticks), clearance to the nearest wall (given the world), and for the 6-DOF aircraft altitude, airspeed and bank | the state and yaw-rate traces of chapters 3 and 4 |
+//!
+//! Maps use the thesis's axes: "Position East (m)" horizontal, "Position North (m)" up, with an
+//! equal aspect ratio (one metre east is as long on screen as one metre north; the shorter range
+//! is padded). The default extent holds the map, the trajectory, the start and the target, plus
+//! a margin; [`PlotOptions::zoom`] sets it instead (still padded to equal aspect).
+//!
+//! Every figure is built once as a scene of primitives and rendered by a small SVG writer or by
+//! tiny-skia into a PNG, so both formats show the same thing. The SVG names its parts for tests
+//! and users' scripts: `g#buildings > path.building` (one per footprint, courtyards as holes with
+//! `fill-rule="evenodd"`), `g#walls > path.wall`, `g#endpoints > circle.endpoint`,
+//! `path#trajectory`, `circle#start`, `path#target`, `path#target-track`,
+//! `g#transitions > text.state-label` (text = state number, `data-state`, `data-t`),
+//! `path#collision`; in batches `g#runs > path.run.reached|collided|timeout`,
+//! `g#collisions > path.collision`, `g#starts > path.start`, `g#legend`; in time series
+//! `g.panel` with ids `panel-heading`, `panel-yaw-rate`, `panel-state`, `panel-clearance`,
+//! `panel-altitude`, `panel-airspeed`, `panel-bank`. The plotting area `g#plot-area` carries
+//! `data-extent="W,S,E,N"` (metres) of what is shown. Output is deterministic: the same input
+//! gives the same bytes.
+//!
+//! Text in PNGs is drawn from DejaVu Sans, embedded through the `dejavu` crate (Bitstream Vera
+//! licence with public-domain DejaVu changes), so no system font is needed.
+//!
+//! ```
+//! use mavguide_core::{Heading, State, Vec2};
+//! use mavguide_plot::{map_flight, FlightView, Format, PlotOptions};
+//! use mavguide_sim::{Sample, TargetTrack, TransitionRecord};
+//! use mavguide_world::{BuildOptions, MapFeature, MapGeometry, World};
+//!
+//! let square = vec![Vec2::new(-10.0, 40.0), Vec2::new(10.0, 40.0),
+//!                   Vec2::new(10.0, 60.0), Vec2::new(-10.0, 60.0)];
+//! let features = vec![MapFeature { index: 0, part: 0, geometry: MapGeometry::Polygon(vec![square]) }];
+//! let (world, _) = World::build(features, &BuildOptions::default()).unwrap();
+//! let samples: Vec<Sample> = (0..=20).map(|i| Sample {
+//!     t_s: i as f64, position: Vec2::new(-15.0, 5.0 * i as f64), heading: Heading::NORTH,
+//!     yaw_rate_cmd: Default::default(), yaw_rate: Default::default(), state: State::Straight,
+//!     processing: None, target: Vec2::new(-15.0, 100.0), telemetry: Default::default(),
+//! }).collect();
+//! let transitions = [TransitionRecord { t_s: 0.0, from: None, to: State::Straight, position: samples[0].position,
+//!                                        heading: Heading::NORTH }];
+//! let target = TargetTrack::Fixed(Vec2::new(-15.0, 100.0));
+//! let flight = FlightView { samples: &samples, transitions: &transitions, collision: None,
+//!                           target: &target, label: None };
+//! let svg = map_flight(&world, &flight, &PlotOptions::default(), Format::Svg).unwrap();
+//! assert!(String::from_utf8(svg).unwrap().contains("id=\"trajectory\""));
+//! ```
+#![deny(missing_docs)]
+
+mod axes;
+mod map;
+mod raster;
+mod scene;
+mod series;
+mod svg;
+
+use mavguide_core::Vec2;
+use mavguide_sim::{Collision, FlightResult, Outcome, Sample, TargetTrack, TransitionRecord};
+use mavguide_world::World;
+use std::path::Path;
+
+/// One flight to draw: what [`mavguide_sim::fly`] recorded, and the target it flew to.
+#[derive(Clone, Debug)]
+pub struct FlightView<'a> {
+    /// Every step (record the trajectory to have them); may be empty for a map-only picture.
+    pub samples: &'a [Sample],
+    /// Every state change, the start-up one first; each gets its state number on the map.
+    pub transitions: &'a [TransitionRecord],
+    /// The collision, drawn as an "x".
+    pub collision: Option<Collision>,
+    /// The target: a star, and a dashed track when it moves.
+    pub target: &'a TargetTrack,
+    /// A name for the flight, shown in the map's key line.
+    pub label: Option<String>,
+}
+
+impl<'a> FlightView<'a> {
+    /// The view of a judged flight flown to `target`.
+    pub fn of(result: &'a FlightResult, target: &'a TargetTrack) -> Self {
+        FlightView {
+            samples: &result.trajectory,
+            transitions: &result.transitions,
+            collision: result.collision,
+            target,
+            label: None,
+        }
+    }
+}
+
+/// Size, extent and decorations of a picture.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlotOptions {
+    /// Picture size in pixels, width and height (SVG user units); default 900 x 900.
+    pub size_px: (u32, u32),
+    /// Map extent West, South, East, North in metres (a close-up, e.g. Figure 5.2.2b); padded to
+    /// equal aspect. `None`: map, flight, start and target, plus a margin. Ignored by
+    /// [`time_series`].
+    pub zoom: Option<(f64, f64, f64, f64)>,
+    /// Draw every wall segment's endpoints as small circles (Figure 5.1.1). Maps only.
+    pub show_endpoints: bool,
+    /// A title above the picture.
+    pub title: Option<String>,
+}
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        PlotOptions {
+            size_px: (900, 900),
+            zoom: None,
+            show_endpoints: false,
+            title: None,
+        }
+    }
+}
+
+/// Output format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// SVG 1.1 text.
+    Svg,
+    /// PNG, 8-bit RGBA.
+    Png,
+}
+
+impl Format {
+    /// The format named by `path`'s extension (`.svg` or `.png`, any case), if either.
+    pub fn from_path(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "svg" => Some(Format::Svg),
+            "png" => Some(Format::Png),
+            _ => None,
+        }
+    }
+}
+
+/// Why a picture could not be made.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlotError {
+    /// The picture size is zero or too large (at most 16384 pixels a side).
+    InvalidSize {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+    },
+    /// The zoom box is not finite or has no area (W < E and S < N are needed).
+    InvalidZoom,
+    /// A time series needs at least one sample (record the trajectory).
+    NoSamples,
+    /// The PNG encoder failed.
+    Encode(String),
+}
+
+impl std::fmt::Display for PlotError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PlotError::InvalidSize { width, height } => write!(
+                f,
+                "invalid picture size {width}x{height} (each side 1 to 16384 pixels)"
+            ),
+            PlotError::InvalidZoom => write!(
+                f,
+                "invalid zoom box: need finite W,S,E,N with W < E and S < N"
+            ),
+            PlotError::NoSamples => write!(
+                f,
+                "no trajectory samples to plot (the flight's trajectory was not recorded)"
+            ),
+            PlotError::Encode(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for PlotError {}
+
+/// One run of a batch (Figures 5.1.2 / 5.1.4).
+#[derive(Clone, Debug)]
+pub struct BatchRunView<'a> {
+    /// The positions flown (any sampling; at least the start and the end).
+    pub path: &'a [Vec2],
+    /// Where it started: a star.
+    pub start: Vec2,
+    /// Where it was going.
+    pub target: Vec2,
+    /// How it ended: colours the path.
+    pub outcome: Outcome,
+    /// Where it collided: a red "x" (for a collided run without one, the path's end).
+    pub collision: Option<Vec2>,
+}
+
+/// The map with one flight over it: Figure 3.4.6 (and 5.1.1, 5.2.2, 5.2.3; see the crate docs).
+pub fn map_flight(
+    world: &World,
+    flight: &FlightView,
+    opts: &PlotOptions,
+    format: Format,
+) -> Result<Vec<u8>, PlotError> {
+    let scene = map::flight_scene(world, flight, opts)?;
+    render(&scene, format)
+}
+
+/// Every run of a batch over the map: Figures 5.1.2 and 5.1.4.
+pub fn batch_map(
+    world: &World,
+    runs: &[BatchRunView],
+    opts: &PlotOptions,
+    format: Format,
+) -> Result<Vec<u8>, PlotError> {
+    let scene = map::batch_scene(world, runs, opts)?;
+    render(&scene, format)
+}
+
+/// Stacked time panels of one flight (heading, yaw rates, state, and, when available, clearance
+/// to the nearest wall of `world` and the 6-DOF telemetry: altitude, airspeed, bank). Panels
+/// whose data are absent are left out. `opts.size_px` is the whole picture.
+pub fn time_series(
+    flight: &FlightView,
+    world: Option<&World>,
+    opts: &PlotOptions,
+    format: Format,
+) -> Result<Vec<u8>, PlotError> {
+    let scene = series::scene(flight, world, opts)?;
+    render(&scene, format)
+}
+
+fn check_size(opts: &PlotOptions) -> Result<(f64, f64), PlotError> {
+    let (w, h) = opts.size_px;
+    if w == 0 || h == 0 || w > 16384 || h > 16384 {
+        return Err(PlotError::InvalidSize {
+            width: w,
+            height: h,
+        });
+    }
+    Ok((w as f64, h as f64))
+}
+
+fn render(scene: &scene::Scene, format: Format) -> Result<Vec<u8>, PlotError> {
+    match format {
+        Format::Svg => Ok(svg::render(scene)),
+        Format::Png => raster::render(scene),
+    }
+}

@@ -1,0 +1,730 @@
+//! The pictures, checked by parsing them: SVG structure with roxmltree, PNG pixels with png.
+
+use mavguide_core::{Heading, ObstacleId, State, ThesisParams, Vec2, YawRate};
+use mavguide_plot::{
+    batch_map, map_flight, time_series, BatchRunView, FlightView, Format, PlotError, PlotOptions,
+};
+use mavguide_sensors::SensorConfig;
+use mavguide_sim::{
+    fly, Collision, FlightResult, Guidance, Outcome, Sample, Scenario, SimConfig, TargetTrack,
+    TransitionRecord, VehicleModel,
+};
+use mavguide_vehicle::{KinematicParams, Pose, Telemetry};
+use mavguide_world::{BuildOptions, MapFeature, MapGeometry, World};
+use std::path::{Path, PathBuf};
+
+fn v(e: f64, n: f64) -> Vec2 {
+    Vec2::new(e, n)
+}
+
+/// Two buildings (one with a courtyard) and a free-standing wall.
+fn small_world() -> World {
+    let features = vec![
+        MapFeature {
+            index: 0,
+            part: 0,
+            geometry: MapGeometry::Polygon(vec![vec![
+                v(-20.0, 40.0),
+                v(20.0, 40.0),
+                v(20.0, 60.0),
+                v(-20.0, 60.0),
+            ]]),
+        },
+        MapFeature {
+            index: 1,
+            part: 0,
+            geometry: MapGeometry::Polygon(vec![
+                vec![v(40.0, 0.0), v(80.0, 0.0), v(80.0, 40.0), v(40.0, 40.0)],
+                vec![v(50.0, 10.0), v(70.0, 10.0), v(70.0, 30.0), v(50.0, 30.0)],
+            ]),
+        },
+        MapFeature {
+            index: 2,
+            part: 0,
+            geometry: MapGeometry::LineString(vec![v(-40.0, 80.0), v(-10.0, 90.0)]),
+        },
+    ];
+    World::build(features, &BuildOptions::default()).unwrap().0
+}
+
+fn sample(t: f64, p: Vec2, state: State, telemetry: Telemetry) -> Sample {
+    Sample {
+        t_s: t,
+        position: p,
+        heading: Heading::from_degrees(10.0 * t),
+        yaw_rate_cmd: YawRate::from_rps(0.3),
+        yaw_rate: YawRate::from_rps(0.2),
+        state,
+        processing: None,
+        target: v(0.0, 100.0),
+        telemetry,
+    }
+}
+
+struct Hand {
+    samples: Vec<Sample>,
+    transitions: Vec<TransitionRecord>,
+    target: TargetTrack,
+}
+
+fn hand_flight(telemetry: Telemetry) -> Hand {
+    let states = [State::Straight, State::MaxTurn, State::HoldAlongObs];
+    let samples: Vec<Sample> = (0..=30)
+        .map(|i| {
+            let t = i as f64;
+            sample(
+                t,
+                v(-30.0 + 0.5 * t, 3.0 * t),
+                states[(i / 11) as usize],
+                telemetry,
+            )
+        })
+        .collect();
+    let transitions = vec![
+        TransitionRecord {
+            t_s: 0.0,
+            from: None,
+            to: State::Straight,
+            position: samples[0].position,
+            heading: samples[0].heading,
+        },
+        TransitionRecord {
+            t_s: 11.0,
+            from: Some(State::Straight),
+            to: State::MaxTurn,
+            position: samples[11].position,
+            heading: samples[11].heading,
+        },
+        TransitionRecord {
+            t_s: 22.0,
+            from: Some(State::MaxTurn),
+            to: State::HoldAlongObs,
+            position: samples[22].position,
+            heading: samples[22].heading,
+        },
+    ];
+    Hand {
+        samples,
+        transitions,
+        target: TargetTrack::Fixed(v(0.0, 100.0)),
+    }
+}
+
+fn view<'a>(h: &'a Hand, collision: Option<Collision>) -> FlightView<'a> {
+    FlightView {
+        samples: &h.samples,
+        transitions: &h.transitions,
+        collision,
+        target: &h.target,
+        label: Some("hand-made".into()),
+    }
+}
+
+fn svg_text(bytes: &[u8]) -> String {
+    String::from_utf8(bytes.to_vec()).expect("SVG is UTF-8")
+}
+
+fn has_class(n: &roxmltree::Node, c: &str) -> bool {
+    n.attribute("class")
+        .is_some_and(|v| v.split_whitespace().any(|x| x == c))
+}
+
+fn by_id<'a>(doc: &'a roxmltree::Document, id: &str) -> Option<roxmltree::Node<'a, 'a>> {
+    doc.descendants().find(|n| n.attribute("id") == Some(id))
+}
+
+fn count(doc: &roxmltree::Document, tag: &str, class: &str) -> usize {
+    doc.descendants()
+        .filter(|n| n.has_tag_name(tag) && has_class(n, class))
+        .count()
+}
+
+fn extent(doc: &roxmltree::Document) -> [f64; 4] {
+    let e = by_id(doc, "plot-area")
+        .unwrap()
+        .attribute("data-extent")
+        .unwrap();
+    let v: Vec<f64> = e.split(',').map(|x| x.parse().unwrap()).collect();
+    [v[0], v[1], v[2], v[3]]
+}
+
+struct Png {
+    width: u32,
+    height: u32,
+    rgba: Vec<u8>,
+}
+
+fn decode_png(bytes: &[u8]) -> Png {
+    let dec = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut r = dec.read_info().unwrap();
+    let mut buf = vec![0; r.output_buffer_size()];
+    let info = r.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgba);
+    buf.truncate(info.buffer_size());
+    Png {
+        width: info.width,
+        height: info.height,
+        rgba: buf,
+    }
+}
+
+impl Png {
+    fn colours(&self) -> usize {
+        let mut c: Vec<[u8; 4]> = self
+            .rgba
+            .chunks(4)
+            .map(|p| [p[0], p[1], p[2], p[3]])
+            .collect();
+        c.sort_unstable();
+        c.dedup();
+        c.len()
+    }
+    fn dark_pixels(&self) -> usize {
+        self.rgba
+            .chunks(4)
+            .filter(|p| (p[0] as u32 + p[1] as u32 + p[2] as u32) < 150)
+            .count()
+    }
+}
+
+#[test]
+fn map_flight_svg_has_buildings_trajectory_markers_and_labels() {
+    let world = small_world();
+    let h = hand_flight(Telemetry::default());
+    let collision = Collision {
+        t_s: 30.0,
+        position: h.samples[30].position,
+        obstacle: ObstacleId(0),
+    };
+    let out = map_flight(
+        &world,
+        &view(&h, Some(collision)),
+        &PlotOptions {
+            show_endpoints: true,
+            title: Some("Figure 3.4.6 <&>".into()),
+            ..PlotOptions::default()
+        },
+        Format::Svg,
+    )
+    .unwrap();
+    let text = svg_text(&out);
+    let doc = roxmltree::Document::parse(&text).expect("well-formed XML");
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg");
+    assert_eq!(root.attribute("width"), Some("900"));
+
+    // One building path per footprint, courtyards as holes of the same path.
+    let buildings: Vec<_> = by_id(&doc, "buildings")
+        .unwrap()
+        .children()
+        .filter(|n| n.is_element())
+        .collect();
+    assert_eq!(buildings.len(), world.footprints().count());
+    assert_eq!(buildings.len(), 2);
+    for b in &buildings {
+        assert!(has_class(b, "building"));
+        assert_eq!(b.attribute("fill-rule"), Some("evenodd"));
+    }
+    let d = buildings[1].attribute("d").unwrap();
+    assert_eq!(d.matches('M').count(), 2, "outer ring + courtyard: {d}");
+    // Every wall, including the free-standing one, is drawn.
+    assert_eq!(count(&doc, "path", "wall"), world.obstacles().len());
+    assert_eq!(world.obstacles().len(), 4 + 8 + 1);
+    // Endpoints: the distinct wall endpoints.
+    assert_eq!(count(&doc, "circle", "endpoint"), 4 + 8 + 2);
+
+    let traj = by_id(&doc, "trajectory").unwrap();
+    assert_eq!(traj.tag_name().name(), "path");
+    assert!(traj.attribute("d").unwrap().matches('L').count() >= 10);
+    let start = by_id(&doc, "start").unwrap();
+    assert_eq!(start.tag_name().name(), "circle");
+    assert_eq!(start.attribute("fill"), Some("none"), "open circle");
+    assert_eq!(start.attribute("data-east"), Some("-30.000"));
+    let target = by_id(&doc, "target").unwrap();
+    assert_eq!(target.attribute("data-north"), Some("100.000"));
+    assert_eq!(
+        target.attribute("d").unwrap().matches('L').count(),
+        9,
+        "a 10-point star"
+    );
+    assert!(by_id(&doc, "target-track").is_none(), "fixed target");
+
+    let labels: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text") && has_class(n, "state-label"))
+        .map(|n| n.text().unwrap().to_string())
+        .collect();
+    assert_eq!(labels, ["0", "2", "3"]);
+
+    let x = by_id(&doc, "collision").unwrap();
+    assert_eq!(x.attribute("d").unwrap().matches('M').count(), 2, "an x");
+    assert_eq!(x.attribute("data-obstacle"), Some("0"));
+
+    // Axis titles of the thesis; the title is escaped.
+    assert!(text.contains(">Position East (m)<"));
+    assert!(text.contains(">Position North (m)<"));
+    assert!(text.contains("Figure 3.4.6 &lt;&amp;&gt;"));
+}
+
+#[test]
+fn map_extent_is_equal_aspect_and_zoom_changes_it() {
+    let world = small_world();
+    let h = hand_flight(Telemetry::default());
+    let opts = PlotOptions {
+        size_px: (900, 600),
+        ..PlotOptions::default()
+    };
+    let full = map_flight(&world, &view(&h, None), &opts, Format::Svg).unwrap();
+    let doc_text = svg_text(&full);
+    let doc = roxmltree::Document::parse(&doc_text).unwrap();
+    let [w, s, e, n] = extent(&doc);
+    // Holds the map, the flight, the start and the target.
+    assert!(
+        w < -40.0 && e > 80.0 && s < 0.0 && n > 100.0,
+        "{w} {s} {e} {n}"
+    );
+    // Equal aspect: metres per pixel the same both ways.
+    let clip = doc
+        .descendants()
+        .find(|n| n.has_tag_name("clipPath"))
+        .unwrap()
+        .first_element_child()
+        .unwrap();
+    let pw: f64 = clip.attribute("width").unwrap().parse().unwrap();
+    let ph: f64 = clip.attribute("height").unwrap().parse().unwrap();
+    let (mx, my) = ((e - w) / pw, (n - s) / ph);
+    assert!((mx - my).abs() / mx < 1e-3, "{mx} vs {my}");
+
+    let zoomed = map_flight(
+        &world,
+        &view(&h, None),
+        &PlotOptions {
+            zoom: Some((-30.0, 30.0, 0.0, 50.0)),
+            ..opts.clone()
+        },
+        Format::Svg,
+    )
+    .unwrap();
+    let zt = svg_text(&zoomed);
+    let zd = roxmltree::Document::parse(&zt).unwrap();
+    let [zw, zs, ze, zn] = extent(&zd);
+    assert!(zw <= -30.0 && zs <= 30.0 && ze >= 0.0 && zn >= 50.0);
+    assert!(ze - zw < 0.5 * (e - w), "zoom shows less");
+    assert!(
+        (zs - 30.0).abs() < 1e-6 && (zn - 50.0).abs() < 1e-6,
+        "the tall side fits"
+    );
+    assert_ne!(full, zoomed);
+
+    for bad in [(0.0, 0.0, 0.0, 10.0), (f64::NAN, 0.0, 1.0, 1.0)] {
+        let r = map_flight(
+            &world,
+            &view(&h, None),
+            &PlotOptions {
+                zoom: Some(bad),
+                ..opts.clone()
+            },
+            Format::Svg,
+        );
+        assert_eq!(r, Err(PlotError::InvalidZoom));
+    }
+}
+
+#[test]
+fn moving_target_has_a_track_and_a_star_at_its_last_position() {
+    let world = small_world();
+    let mut h = hand_flight(Telemetry::default());
+    h.target = TargetTrack::Track(vec![(0.0, v(0.0, 100.0)), (30.0, v(30.0, 100.0))]);
+    for s in &mut h.samples {
+        s.target = h.target.position_at(s.t_s);
+    }
+    let out = map_flight(
+        &world,
+        &view(&h, None),
+        &PlotOptions::default(),
+        Format::Svg,
+    )
+    .unwrap();
+    let t = svg_text(&out);
+    let doc = roxmltree::Document::parse(&t).unwrap();
+    let track = by_id(&doc, "target-track").unwrap();
+    assert!(track.attribute("stroke-dasharray").is_some());
+    assert_eq!(
+        by_id(&doc, "target").unwrap().attribute("data-east"),
+        Some("30.000")
+    );
+}
+
+#[test]
+fn output_is_deterministic() {
+    let world = small_world();
+    let h = hand_flight(Telemetry::default());
+    for f in [Format::Svg, Format::Png] {
+        let a = map_flight(&world, &view(&h, None), &PlotOptions::default(), f).unwrap();
+        let b = map_flight(&world, &view(&h, None), &PlotOptions::default(), f).unwrap();
+        assert_eq!(a, b);
+    }
+}
+
+#[test]
+fn png_has_the_requested_size_and_is_not_blank() {
+    let world = small_world();
+    let h = hand_flight(Telemetry::default());
+    let out = map_flight(
+        &world,
+        &view(&h, None),
+        &PlotOptions {
+            size_px: (640, 480),
+            ..PlotOptions::default()
+        },
+        Format::Png,
+    )
+    .unwrap();
+    let img = decode_png(&out);
+    assert_eq!((img.width, img.height), (640, 480));
+    assert!(img.colours() > 10, "{} colours", img.colours());
+    assert!(img.dark_pixels() > 500, "walls, axes and text are dark");
+
+    // The wall of building 0 along north = 40 between east -20 and 20 is dark in the PNG: find
+    // the pixel from the SVG's extent and the plot area's rectangle.
+    let svg = svg_text(
+        &map_flight(
+            &world,
+            &view(&h, None),
+            &PlotOptions {
+                size_px: (640, 480),
+                ..PlotOptions::default()
+            },
+            Format::Svg,
+        )
+        .unwrap(),
+    );
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let [w, s, e, n] = extent(&doc);
+    let clip = doc
+        .descendants()
+        .find(|n| n.has_tag_name("clipPath"))
+        .unwrap()
+        .first_element_child()
+        .unwrap();
+    let a = |k: &str| -> f64 { clip.attribute(k).unwrap().parse().unwrap() };
+    let (cx, cy, cw, ch) = (a("x"), a("y"), a("width"), a("height"));
+    let px = cx + (10.0 - w) / (e - w) * cw;
+    let py = cy + ch - (40.0 - s) / (n - s) * ch;
+    let dark_near = (-1..=1).any(|dy: i64| {
+        let y = (py.round() as i64 + dy) as usize;
+        let x = px.round() as usize;
+        let p = &img.rgba[(y * 640 + x) * 4..][..3];
+        (p[0] as u32 + p[1] as u32 + p[2] as u32) < 200
+    });
+    assert!(dark_near, "a wall pixel at ({px}, {py})");
+}
+
+#[test]
+fn invalid_size_is_an_error() {
+    let world = small_world();
+    let h = hand_flight(Telemetry::default());
+    let r = map_flight(
+        &world,
+        &view(&h, None),
+        &PlotOptions {
+            size_px: (0, 100),
+            ..PlotOptions::default()
+        },
+        Format::Png,
+    );
+    assert!(matches!(r, Err(PlotError::InvalidSize { .. })));
+}
+
+#[test]
+fn format_from_path() {
+    assert_eq!(Format::from_path(Path::new("a/fig.SVG")), Some(Format::Svg));
+    assert_eq!(Format::from_path(Path::new("fig.png")), Some(Format::Png));
+    assert_eq!(Format::from_path(Path::new("fig.pdf")), None);
+    assert_eq!(Format::from_path(Path::new("fig")), None);
+}
+
+#[test]
+fn batch_counts_runs_and_collisions() {
+    let world = small_world();
+    let p1 = vec![v(-50.0, -10.0), v(0.0, 20.0), v(100.0, 100.0)];
+    let p2 = vec![v(100.0, -10.0), v(60.0, 20.0), v(45.0, 20.0)];
+    let p3 = vec![v(-50.0, 100.0), v(-30.0, 70.0), v(-25.0, 75.0)];
+    let p4 = vec![v(100.0, 50.0), v(20.0, 39.9)];
+    let runs = vec![
+        BatchRunView {
+            path: &p1,
+            start: p1[0],
+            target: v(100.0, 100.0),
+            outcome: Outcome::Reached,
+            collision: None,
+        },
+        BatchRunView {
+            path: &p2,
+            start: p2[0],
+            target: v(-50.0, 100.0),
+            outcome: Outcome::Collided,
+            collision: Some(v(45.0, 20.0)),
+        },
+        BatchRunView {
+            path: &p3,
+            start: p3[0],
+            target: v(100.0, -10.0),
+            outcome: Outcome::Timeout,
+            collision: None,
+        },
+        BatchRunView {
+            path: &p4,
+            start: p4[0],
+            target: v(-50.0, 0.0),
+            outcome: Outcome::Collided,
+            collision: None,
+        },
+    ];
+    let out = batch_map(&world, &runs, &PlotOptions::default(), Format::Svg).unwrap();
+    let t = svg_text(&out);
+    let doc = roxmltree::Document::parse(&t).unwrap();
+    assert_eq!(count(&doc, "path", "run"), 4);
+    assert_eq!(count(&doc, "path", "reached"), 1);
+    assert_eq!(count(&doc, "path", "collided"), 2);
+    assert_eq!(count(&doc, "path", "timeout"), 1);
+    let xs: Vec<_> = by_id(&doc, "collisions")
+        .unwrap()
+        .children()
+        .filter(|n| n.is_element())
+        .collect();
+    assert_eq!(xs.len(), 2);
+    assert_eq!(
+        xs.iter()
+            .filter(|n| n.attribute("data-run") == Some("3"))
+            .count(),
+        1
+    );
+    assert_eq!(count(&doc, "path", "start"), 4);
+    assert_eq!(count(&doc, "path", "building"), 2);
+    let legend = by_id(&doc, "legend").unwrap();
+    let words: Vec<&str> = legend.descendants().filter_map(|n| n.text()).collect();
+    assert!(words.contains(&"reached (1)"), "{words:?}");
+    assert!(words.contains(&"collided (2)"));
+    assert!(words.contains(&"timeout (1)"));
+
+    let png = batch_map(
+        &world,
+        &runs,
+        &PlotOptions {
+            size_px: (500, 400),
+            ..PlotOptions::default()
+        },
+        Format::Png,
+    )
+    .unwrap();
+    let img = decode_png(&png);
+    assert_eq!((img.width, img.height), (500, 400));
+    assert!(img.colours() > 10);
+}
+
+fn panel_ids(svg: &[u8]) -> Vec<String> {
+    let t = svg_text(svg);
+    let doc = roxmltree::Document::parse(&t).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("g") && has_class(n, "panel"))
+        .map(|n| n.attribute("id").unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn time_series_panels_follow_the_data() {
+    let world = small_world();
+    let h = hand_flight(Telemetry::default());
+    let opts = PlotOptions::default();
+    let kin = time_series(&view(&h, None), None, &opts, Format::Svg).unwrap();
+    assert_eq!(
+        panel_ids(&kin),
+        ["panel-heading", "panel-yaw-rate", "panel-state"]
+    );
+    let t = svg_text(&kin);
+    assert!(t.contains(">4 HEAD_TO_CORNER<"), "state names on the ticks");
+    assert!(t.contains(">Time (s)<"));
+    let doc = roxmltree::Document::parse(&t).unwrap();
+    let yaw = by_id(&doc, "panel-yaw-rate").unwrap();
+    let series: Vec<&str> = yaw
+        .descendants()
+        .filter_map(|n| n.attribute("data-series"))
+        .collect();
+    assert_eq!(series, ["commanded", "actual"]);
+
+    let with_world = time_series(&view(&h, None), Some(&world), &opts, Format::Svg).unwrap();
+    assert_eq!(panel_ids(&with_world).len(), 4);
+    assert!(panel_ids(&with_world).contains(&"panel-clearance".to_string()));
+
+    let tel = Telemetry {
+        altitude_m: Some(50.0),
+        airspeed_mps: Some(10.0),
+        bank_rad: Some(0.2),
+        ..Telemetry::default()
+    };
+    let h6 = hand_flight(tel);
+    let six = time_series(&view(&h6, None), Some(&world), &opts, Format::Svg).unwrap();
+    assert_eq!(
+        panel_ids(&six),
+        [
+            "panel-heading",
+            "panel-yaw-rate",
+            "panel-state",
+            "panel-clearance",
+            "panel-altitude",
+            "panel-airspeed",
+            "panel-bank"
+        ]
+    );
+    let png = time_series(
+        &view(&h6, None),
+        Some(&world),
+        &PlotOptions {
+            size_px: (800, 1000),
+            ..opts.clone()
+        },
+        Format::Png,
+    )
+    .unwrap();
+    let img = decode_png(&png);
+    assert_eq!((img.width, img.height), (800, 1000));
+    assert!(img.colours() > 10 && img.dark_pixels() > 500);
+
+    let empty = Hand {
+        samples: vec![],
+        transitions: vec![],
+        target: TargetTrack::Fixed(v(0.0, 0.0)),
+    };
+    assert_eq!(
+        time_series(&view(&empty, None), None, &opts, Format::Svg),
+        Err(PlotError::NoSamples)
+    );
+}
+
+fn examples() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+/// The single-building scenario of Figure 3.4.6 (examples/single-building.toml), flown.
+fn single_building() -> (World, FlightResult, TargetTrack) {
+    let map = mavguide_maps::load_map(
+        &examples().join("single-building.geojson"),
+        &mavguide_maps::MapOptions::default(),
+    )
+    .unwrap();
+    let target = TargetTrack::Fixed(v(0.0, 200.0));
+    let scenario = Scenario {
+        start: Pose {
+            position: v(0.0, 0.0),
+            heading: Heading::NORTH,
+        },
+        target: target.clone(),
+        sensor: SensorConfig {
+            range_m: 20.0,
+            ..SensorConfig::default()
+        },
+        guidance: Guidance::Thesis(ThesisParams::default()),
+        vehicle: VehicleModel::Kinematic(KinematicParams::default()),
+        sim: SimConfig {
+            record_trajectory: true,
+            ..SimConfig::default()
+        },
+    };
+    let result = fly(&map.world, &scenario).unwrap();
+    (map.world, result, target)
+}
+
+#[test]
+fn figure_3_4_6_from_a_real_flight() {
+    let (world, result, target) = single_building();
+    assert_eq!(result.outcome, Outcome::Reached);
+    let flight = FlightView::of(&result, &target);
+    let svg = map_flight(&world, &flight, &PlotOptions::default(), Format::Svg).unwrap();
+    let t = svg_text(&svg);
+    let doc = roxmltree::Document::parse(&t).unwrap();
+    assert_eq!(count(&doc, "path", "building"), 1);
+    assert_eq!(count(&doc, "path", "wall"), 6, "walls A..F");
+    let labels: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text") && has_class(n, "state-label"))
+        .map(|n| n.text().unwrap().to_string())
+        .collect();
+    assert_eq!(labels.len(), result.transitions.len());
+    assert_eq!(labels[..7], ["0", "2", "3", "0", "4", "1", "0"]);
+    let expected: Vec<String> = result
+        .transitions
+        .iter()
+        .map(|t| t.to.number().to_string())
+        .collect();
+    assert_eq!(labels, expected);
+    // The trajectory path is decimated but still follows the flight.
+    let d = by_id(&doc, "trajectory").unwrap().attribute("d").unwrap();
+    assert!(d.matches('L').count() > 100);
+    assert!(d.len() < t.len());
+
+    let png = map_flight(&world, &flight, &PlotOptions::default(), Format::Png).unwrap();
+    let img = decode_png(&png);
+    assert_eq!((img.width, img.height), (900, 900));
+    assert!(img.colours() > 10 && img.dark_pixels() > 1000);
+    // For looking at: MAVGUIDE_PLOT_CHECK_DIR=/tmp/plot-check cargo test -p mavguide-plot
+    if let Some(dir) = std::env::var_os("MAVGUIDE_PLOT_CHECK_DIR") {
+        let dir = PathBuf::from(dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("fig.png"), &png).unwrap();
+        std::fs::write(dir.join("fig.svg"), &svg).unwrap();
+        let opts = PlotOptions {
+            show_endpoints: true,
+            title: Some("Single building, endpoints shown".into()),
+            ..PlotOptions::default()
+        };
+        let ep = map_flight(&world, &flight, &opts, Format::Png).unwrap();
+        std::fs::write(dir.join("fig-endpoints.png"), ep).unwrap();
+        let ts = time_series(&flight, Some(&world), &PlotOptions::default(), Format::Png).unwrap();
+        std::fs::write(dir.join("series.png"), ts).unwrap();
+        // A small batch: starts on a circle about the building, targets opposite.
+        let mut flown = Vec::new();
+        for k in 0..8 {
+            let a = std::f64::consts::PI * k as f64 / 4.0;
+            let c = v(5.0, 98.0);
+            let start = c + v(a.sin(), a.cos()) * 110.0;
+            let tgt = c - v(a.sin(), a.cos()) * 110.0;
+            let sc = Scenario {
+                start: Pose {
+                    position: start,
+                    heading: Heading::bearing(start, c),
+                },
+                target: TargetTrack::Fixed(tgt),
+                sensor: SensorConfig::default(),
+                guidance: Guidance::Thesis(ThesisParams::default()),
+                vehicle: VehicleModel::Kinematic(KinematicParams::default()),
+                sim: SimConfig {
+                    record_trajectory: true,
+                    ..SimConfig::default()
+                },
+            };
+            let r = fly(&world, &sc).unwrap();
+            let path: Vec<Vec2> = r.trajectory.iter().map(|s| s.position).collect();
+            flown.push((path, start, tgt, r.outcome, r.collision.map(|c| c.position)));
+        }
+        let runs: Vec<BatchRunView> = flown
+            .iter()
+            .map(|(p, s, t, o, c)| BatchRunView {
+                path: p,
+                start: *s,
+                target: *t,
+                outcome: *o,
+                collision: *c,
+            })
+            .collect();
+        let b = batch_map(&world, &runs, &PlotOptions::default(), Format::Png).unwrap();
+        std::fs::write(dir.join("batch.png"), b).unwrap();
+        let zoom = PlotOptions {
+            zoom: Some((-10.0, 50.0, 50.0, 110.0)),
+            show_endpoints: true,
+            ..PlotOptions::default()
+        };
+        let z = map_flight(&world, &flight, &zoom, Format::Png).unwrap();
+        std::fs::write(dir.join("zoom.png"), z).unwrap();
+    }
+}
