@@ -27,6 +27,27 @@ pub enum Command {
     Gen(GenArgs),
     /// Draw a flight (from `run --trajectory FILE.csv`) over its map, or its time series.
     Plot(PlotArgs),
+    /// Write an interactive HTML report of a flight (from `run --trajectory FILE.csv`).
+    Report(ReportArgs),
+}
+
+/// `mavguide report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// A trajectory CSV written by `mavguide run --trajectory` (for a batch, use `batch --report`).
+    pub input: PathBuf,
+    /// The map the flight flew over.
+    #[arg(long, value_name = "MAP")]
+    pub map: PathBuf,
+    /// Output HTML file (self-contained: open it in a browser, no network needed).
+    #[arg(short = 'o', long = "output", value_name = "REPORT.html")]
+    pub output: PathBuf,
+    /// Sensor range of the flight, metres (the length of the sensor rays shown).
+    #[arg(long, value_name = "M", default_value_t = 20.0)]
+    pub range: f64,
+    /// Map reading.
+    #[command(flatten)]
+    pub map_args: MapArgs,
 }
 
 /// `mavguide analyze`.
@@ -231,6 +252,9 @@ pub struct RunArgs {
     /// Picture options for `--plot`.
     #[command(flatten)]
     pub picture: PictureArgs,
+    /// Write an interactive HTML report of the flight to FILE.html.
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
     /// Map reading.
     #[command(flatten)]
     pub map_args: MapArgs,
@@ -306,6 +330,10 @@ pub struct BatchArgs {
     /// Picture options for `--plot`.
     #[command(flatten)]
     pub picture: PictureArgs,
+    /// Write an interactive HTML report of the batch to FILE.html (for a sweep, the first
+    /// value's batch); the failed runs (and the first) are re-flown to embed full trajectories.
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
     /// Map reading.
     #[command(flatten)]
     pub map_args: MapArgs,

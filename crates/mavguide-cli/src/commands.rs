@@ -2,8 +2,8 @@
 
 use crate::args::{
     AircraftArgs, AnalyzeArgs, AnalyzeWhat, BatchArgs, CheckArgs, CityArgs, Cli, Command, GenArgs,
-    GenWhat, GuidanceArg, MapArgs, PictureArgs, PlotArgs, PlotKind, ProtocolArg, RunArgs,
-    ScenarioFlags, SensorModelArg, VehicleArg,
+    GenWhat, GuidanceArg, MapArgs, PictureArgs, PlotArgs, PlotKind, ProtocolArg, ReportArgs,
+    RunArgs, ScenarioFlags, SensorModelArg, VehicleArg,
 };
 use crate::Failure;
 use mavguide_io::{BatchReport, BatchRows, RunReport, ScenarioFile, ScenarioSource};
@@ -20,6 +20,7 @@ pub fn dispatch(cli: Cli) -> Result<(), Failure> {
         Command::Analyze(a) => analyze(a),
         Command::Gen(a) => gen(a),
         Command::Plot(a) => plot(a),
+        Command::Report(a) => report(a),
     }
 }
 
@@ -70,7 +71,8 @@ fn run(a: RunArgs) -> Result<(), Failure> {
         .as_ref()
         .map_or_else(|| "command line".to_owned(), |p| p.display().to_string());
     let mut built = file.build(&origin).map_err(input)?;
-    built.scenario.sim.record_trajectory = a.trajectory.is_some() || a.plot.is_some();
+    built.scenario.sim.record_trajectory =
+        a.trajectory.is_some() || a.plot.is_some() || a.report.is_some();
     let map = read_map(&built.map, &a.map_args)?;
     let result = mavguide_sim::fly(&map.world, &built.scenario)
         .map_err(|e| Failure::Input(format!("{origin}: {e}")))?;
@@ -84,6 +86,18 @@ fn run(a: RunArgs) -> Result<(), Failure> {
         write_picture(path, &a.picture, |opts, format| {
             mavguide_plot::map_flight(&map.world, &view, opts, format)
         })?;
+    }
+    if let Some(path) = &a.report {
+        let view = mavguide_report::RunView {
+            result: &result,
+            target: &built.scenario.target,
+            sensor_range_m: built.scenario.sensor.range_m,
+            title: format!("mavguide run: {origin}"),
+        };
+        write_file(
+            path,
+            mavguide_report::run_report(&map.world, &view).as_bytes(),
+        )?;
     }
     let report = RunReport::new(&result);
     if a.json {
@@ -404,6 +418,46 @@ fn batch(a: BatchArgs) -> Result<(), Failure> {
             mavguide_plot::batch_map(world, &runs, opts, format)
         })?;
     }
+    if let Some(path) = &a.report {
+        let first = &results[0];
+        // Re-fly the failures (and the first run) with every step recorded, so that the report's
+        // time slider works for them. Deterministic: the same flights as in the batch.
+        let mut chosen: Vec<usize> = first
+            .runs
+            .iter()
+            .filter(|r| r.outcome != mavguide_sim::Outcome::Reached)
+            .map(|r| r.index)
+            .take(12)
+            .collect();
+        if let Some(r) = first.runs.first() {
+            if !chosen.contains(&r.index) {
+                chosen.insert(0, r.index);
+            }
+        }
+        let template = &templates[0].scenario;
+        let mut flown = Vec::new();
+        for r in first.runs.iter().filter(|r| chosen.contains(&r.index)) {
+            let mut s = template.clone();
+            s.start = r.start;
+            s.target = mavguide_sim::TargetTrack::Fixed(r.target);
+            s.sim.record_trajectory = true;
+            let f = mavguide_sim::fly(world, &s).map_err(|e| Failure::Other(e.to_string()))?;
+            flown.push((r.index, f));
+        }
+        let mut view = mavguide_report::BatchView::new(
+            first,
+            format!("mavguide batch: {}", map_path.display()),
+        );
+        view.sensor_range_m = template.sensor.range_m;
+        view.trajectories = flown
+            .iter()
+            .map(|(i, f)| mavguide_report::RunTrajectory {
+                run: *i,
+                samples: &f.trajectory,
+            })
+            .collect();
+        write_file(path, mavguide_report::batch_report(world, &view).as_bytes())?;
+    }
     let reports: Vec<BatchReport> = results.iter().map(BatchReport::new).collect();
     if a.json {
         let v = match &sweep_param {
@@ -575,28 +629,7 @@ fn write_picture(
 fn plot(a: PlotArgs) -> Result<(), Failure> {
     let flight = mavguide_io::read_trajectory_csv(&a.input).map_err(input)?;
     let map = read_map(&a.map, &a.map_args)?;
-    let last = flight.samples.last().expect("a trajectory file has rows");
-    let collision =
-        (flight.outcome.as_deref() == Some("collided")).then(|| mavguide_sim::Collision {
-            t_s: last.t_s,
-            position: last.position,
-            obstacle: map
-                .world
-                .nearest_wall(last.position)
-                .map_or(mavguide_core::ObstacleId(0), |(id, _)| id),
-        });
-    // The target track as the file saw it: one point per distinct target position.
-    let mut track: Vec<(f64, mavguide_core::Vec2)> = Vec::new();
-    for s in &flight.samples {
-        if track.last().map(|&(_, p)| p) != Some(s.target) {
-            track.push((s.t_s, s.target));
-        }
-    }
-    let target = if track.len() == 1 {
-        mavguide_sim::TargetTrack::Fixed(track[0].1)
-    } else {
-        mavguide_sim::TargetTrack::Track(track)
-    };
+    let (target, collision) = replay(&flight, &map.world);
     let view = mavguide_plot::FlightView {
         samples: &flight.samples,
         transitions: &flight.transitions,
@@ -814,4 +847,94 @@ fn city(c: CityArgs) -> Result<(), Failure> {
         c.seed
     );
     Ok(())
+}
+
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    std::fs::write(path, bytes).map_err(|e| Failure::Other(format!("{}: {e}", path.display())))
+}
+
+fn report(a: ReportArgs) -> Result<(), Failure> {
+    if a.input.extension().is_some_and(|e| e == "json") {
+        return Err(Failure::Input(format!(
+            "{}: a run's JSON holds no trajectory; write one with `mavguide run ... --trajectory FILE.csv` (or use `run --report`)",
+            a.input.display()
+        )));
+    }
+    if !(a.range.is_finite() && a.range > 0.0) {
+        return Err(Failure::Input(format!(
+            "--range must be positive, got {}",
+            a.range
+        )));
+    }
+    let flight = mavguide_io::read_trajectory_csv(&a.input).map_err(input)?;
+    let map = read_map(&a.map, &a.map_args)?;
+    let (target, collision) = replay(&flight, &map.world);
+    let last = flight.samples.last().expect("a trajectory file has rows");
+    let first = flight.samples.first().expect("a trajectory file has rows");
+    let outcome = match flight.outcome.as_deref() {
+        Some("reached") => mavguide_sim::Outcome::Reached,
+        Some("collided") => mavguide_sim::Outcome::Collided,
+        _ => mavguide_sim::Outcome::Timeout,
+    };
+    let path_length_m = flight
+        .samples
+        .windows(2)
+        .map(|w| w[0].position.distance(w[1].position))
+        .sum();
+    let result = mavguide_sim::FlightResult {
+        outcome,
+        time_s: last.t_s - first.t_s,
+        path_length_m,
+        min_clearance_m: flight
+            .samples
+            .iter()
+            .filter_map(|s| map.world.nearest_wall(s.position).map(|(_, d)| d))
+            .fold(f64::INFINITY, f64::min),
+        min_target_distance_m: flight
+            .samples
+            .iter()
+            .map(|s| s.position.distance(s.target))
+            .fold(f64::INFINITY, f64::min),
+        collision,
+        transitions: flight.transitions.clone(),
+        trajectory: flight.samples.clone(),
+    };
+    let view = mavguide_report::RunView {
+        result: &result,
+        target: &target,
+        sensor_range_m: a.range,
+        title: format!("mavguide run: {}", a.input.display()),
+    };
+    write_file(
+        &a.output,
+        mavguide_report::run_report(&map.world, &view).as_bytes(),
+    )
+}
+
+/// The target track and the collision a trajectory file implies.
+fn replay(
+    flight: &mavguide_io::TrajectoryFile,
+    world: &mavguide_world::World,
+) -> (mavguide_sim::TargetTrack, Option<mavguide_sim::Collision>) {
+    let last = flight.samples.last().expect("a trajectory file has rows");
+    let collision =
+        (flight.outcome.as_deref() == Some("collided")).then(|| mavguide_sim::Collision {
+            t_s: last.t_s,
+            position: last.position,
+            obstacle: world
+                .nearest_wall(last.position)
+                .map_or(mavguide_core::ObstacleId(0), |(id, _)| id),
+        });
+    let mut track: Vec<(f64, mavguide_core::Vec2)> = Vec::new();
+    for s in &flight.samples {
+        if track.last().map(|&(_, p)| p) != Some(s.target) {
+            track.push((s.t_s, s.target));
+        }
+    }
+    let target = if track.len() == 1 {
+        mavguide_sim::TargetTrack::Fixed(track[0].1)
+    } else {
+        mavguide_sim::TargetTrack::Track(track)
+    };
+    (target, collision)
 }

@@ -1,0 +1,323 @@
+//! The JSON blob a report embeds.
+//!
+//! Layout (all positions `[east, north]` metres, rounded to the millimetre):
+//! ```text
+//! { "version": 1, "kind": "run" | "batch", "title": "..",
+//!   "bounds": [min_e, min_n, max_e, max_n],       // everything drawn
+//!   "buildings": [[ring, ..], ..],                // ring = [[e, n], ..], outer ring first
+//!   "walls": [[a_e, a_n, b_e, b_n], ..],          // ObstacleId(i) is element i
+//!   "states": ["STRAIGHT", ..],                   // indexed by the thesis's state number
+//!   "sensor_range_m": 20.0,
+//!   "target_track": [[t, e, n], ..] | null,       // a moving target's track points
+//!   "runs": [{ "index", "start", "heading_deg", "target", "outcome", "class",
+//!              "time_s", "path_length_m", "min_clearance_m", "min_target_distance_m",
+//!              "collision": null | {"t_s", "east", "north", "obstacle"},
+//!              "transition_count", "transitions": [{"t_s", "from", "to", "east", "north"}],
+//!              "path": [[e, n], ..],              // empty when "trace" is given
+//!              "trace": null | { "t", "e", "n", "h" (deg), "y" (yaw-rate command, deg/s),
+//!                                "s" (state number), "p" (obstacle index or -1),
+//!                                "te", "tn" (target), "samples_total", "step" } }],
+//!   "skipped": [{"index", "start", "reason"}] }
+//! ```
+//! Non-finite numbers become `null`.
+
+use crate::{BatchView, RunView, MAX_SAMPLES};
+use mavguide_core::{State, Vec2};
+use mavguide_experiments::RunRecord;
+use mavguide_sim::{Collision, FlightResult, Sample, TargetTrack, TransitionRecord};
+use mavguide_world::{Bounds, World};
+use serde_json::{json, Map, Value};
+
+const STATES: [State; 5] = [
+    State::Straight,
+    State::TargetHold,
+    State::MaxTurn,
+    State::HoldAlongObs,
+    State::HeadToCorner,
+];
+
+fn round(x: f64, digits: i32) -> Value {
+    if !x.is_finite() {
+        return Value::Null;
+    }
+    let k = 10f64.powi(digits);
+    json!((x * k).round() / k)
+}
+
+fn mm(x: f64) -> Value {
+    round(x, 3)
+}
+
+fn point(p: Vec2) -> Value {
+    json!([mm(p.east), mm(p.north)])
+}
+
+/// The indices of `samples` kept in a report: all of them when there are at most `max`,
+/// otherwise every k-th (k = ceil(len / max)) plus, at every change of state or of processed
+/// obstacle, the samples on both sides of it, plus the last sample. Increasing.
+pub fn decimation_indices(samples: &[Sample], max: usize) -> Vec<usize> {
+    let n = samples.len();
+    if n <= max.max(1) {
+        return (0..n).collect();
+    }
+    let k = n.div_ceil(max.max(1));
+    let mut keep = Vec::with_capacity(max + 64);
+    for i in 0..n {
+        let change = i > 0
+            && (samples[i].state != samples[i - 1].state
+                || samples[i].processing != samples[i - 1].processing);
+        let before_change = i + 1 < n
+            && (samples[i + 1].state != samples[i].state
+                || samples[i + 1].processing != samples[i].processing);
+        if i % k == 0 || change || before_change || i == n - 1 {
+            keep.push(i);
+        }
+    }
+    keep
+}
+
+fn trace(samples: &[Sample]) -> Value {
+    let keep = decimation_indices(samples, MAX_SAMPLES);
+    let col = |f: &dyn Fn(&Sample) -> Value| -> Value {
+        Value::Array(keep.iter().map(|&i| f(&samples[i])).collect())
+    };
+    json!({
+        "t": col(&|s| round(s.t_s, 6)),
+        "e": col(&|s| mm(s.position.east)),
+        "n": col(&|s| mm(s.position.north)),
+        "h": col(&|s| round(s.heading.degrees(), 2)),
+        "y": col(&|s| round(s.yaw_rate_cmd.deg_per_s(), 2)),
+        "s": col(&|s| json!(s.state.number())),
+        "p": col(&|s| json!(s.processing.map_or(-1, |id| i64::from(id.0)))),
+        "te": col(&|s| mm(s.target.east)),
+        "tn": col(&|s| mm(s.target.north)),
+        "samples_total": samples.len(),
+        "step": samples.len().div_ceil(MAX_SAMPLES.max(1)).max(1),
+    })
+}
+
+fn collision(c: &Option<Collision>) -> Value {
+    match c {
+        None => Value::Null,
+        Some(c) => json!({
+            "t_s": round(c.t_s, 6),
+            "east": mm(c.position.east),
+            "north": mm(c.position.north),
+            "obstacle": c.obstacle.0,
+        }),
+    }
+}
+
+fn transitions(ts: &[TransitionRecord]) -> Value {
+    Value::Array(
+        ts.iter()
+            .map(|t| {
+                json!({
+                    "t_s": round(t.t_s, 6),
+                    "from": t.from.map(State::name),
+                    "to": t.to.name(),
+                    "east": mm(t.position.east),
+                    "north": mm(t.position.north),
+                })
+            })
+            .collect(),
+    )
+}
+
+/// Extends `b` by `points`.
+fn extend(b: &mut Option<Bounds>, points: impl IntoIterator<Item = Vec2>) {
+    let all = b
+        .iter()
+        .flat_map(|b| [b.min, b.max])
+        .chain(points.into_iter().filter(|p| p.is_finite()));
+    *b = Bounds::of_points(all.collect::<Vec<_>>());
+}
+
+fn world_data(world: &World, m: &mut Map<String, Value>, bounds: &mut Option<Bounds>) {
+    let mut buildings = Vec::new();
+    for (_, rings) in world.footprints() {
+        buildings.push(Value::Array(
+            rings
+                .iter()
+                .map(|ring| Value::Array(ring.iter().map(|&p| point(p)).collect()))
+                .collect(),
+        ));
+        extend(bounds, rings.iter().flatten().copied());
+    }
+    let walls: Vec<Value> = world
+        .obstacles()
+        .iter()
+        .map(|o| json!([mm(o.a.east), mm(o.a.north), mm(o.b.east), mm(o.b.north)]))
+        .collect();
+    extend(bounds, world.obstacles().iter().flat_map(|o| [o.a, o.b]));
+    m.insert("buildings".into(), Value::Array(buildings));
+    m.insert("walls".into(), Value::Array(walls));
+    m.insert(
+        "states".into(),
+        json!(STATES.iter().map(|s| s.name()).collect::<Vec<_>>()),
+    );
+}
+
+fn finish(
+    kind: &str,
+    title: &str,
+    mut m: Map<String, Value>,
+    bounds: Option<Bounds>,
+) -> Map<String, Value> {
+    let b = bounds.unwrap_or(Bounds {
+        min: Vec2::new(-50.0, -50.0),
+        max: Vec2::new(50.0, 50.0),
+    });
+    m.insert("version".into(), json!(1));
+    m.insert("kind".into(), json!(kind));
+    m.insert("title".into(), json!(title));
+    m.insert(
+        "bounds".into(),
+        json!([
+            mm(b.min.east),
+            mm(b.min.north),
+            mm(b.max.east),
+            mm(b.max.north)
+        ]),
+    );
+    m
+}
+
+fn flight_numbers(r: &FlightResult, m: &mut Map<String, Value>) {
+    m.insert("outcome".into(), json!(r.outcome.name()));
+    m.insert("time_s".into(), round(r.time_s, 3));
+    m.insert("path_length_m".into(), round(r.path_length_m, 2));
+    m.insert("min_clearance_m".into(), round(r.min_clearance_m, 3));
+    m.insert(
+        "min_target_distance_m".into(),
+        round(r.min_target_distance_m, 3),
+    );
+    m.insert("collision".into(), collision(&r.collision));
+}
+
+/// The data of a run report.
+pub(crate) fn run_data(world: &World, run: &RunView) -> Map<String, Value> {
+    let r = run.result;
+    let mut m = Map::new();
+    let mut bounds = None;
+    world_data(world, &mut m, &mut bounds);
+    let first = r.trajectory.first();
+    let start = first
+        .map(|s| s.position)
+        .or(r.transitions.first().map(|t| t.position))
+        .unwrap_or_default();
+    let heading = first
+        .map(|s| s.heading)
+        .or(r.transitions.first().map(|t| t.heading));
+    let target0 = run.target.position_at(0.0);
+    extend(&mut bounds, r.trajectory.iter().map(|s| s.position));
+    extend(&mut bounds, run.target.points());
+    extend(&mut bounds, [start]);
+
+    let mut rm = Map::new();
+    rm.insert("index".into(), json!(0));
+    rm.insert("start".into(), point(start));
+    rm.insert(
+        "heading_deg".into(),
+        heading.map_or(Value::Null, |h| round(h.degrees(), 2)),
+    );
+    rm.insert("target".into(), point(target0));
+    flight_numbers(r, &mut rm);
+    rm.insert("class".into(), Value::Null);
+    rm.insert(
+        "transition_count".into(),
+        json!(r.transitions.len().saturating_sub(1)),
+    );
+    rm.insert("transitions".into(), transitions(&r.transitions));
+    if r.trajectory.is_empty() {
+        // No trajectory: the transition points are all there is of the path.
+        let path: Vec<Value> = r.transitions.iter().map(|t| point(t.position)).collect();
+        rm.insert("path".into(), Value::Array(path));
+        rm.insert("trace".into(), Value::Null);
+    } else {
+        rm.insert("path".into(), json!([]));
+        rm.insert("trace".into(), trace(&r.trajectory));
+    }
+    m.insert("sensor_range_m".into(), round(run.sensor_range_m, 3));
+    m.insert(
+        "target_track".into(),
+        match run.target {
+            TargetTrack::Fixed(_) => Value::Null,
+            TargetTrack::Track(pts) => Value::Array(
+                pts.iter()
+                    .map(|&(t, p)| json!([round(t, 6), mm(p.east), mm(p.north)]))
+                    .collect(),
+            ),
+        },
+    );
+    m.insert("runs".into(), json!([Value::Object(rm)]));
+    m.insert("skipped".into(), json!([]));
+    finish("run", &run.title, m, bounds)
+}
+
+fn record(rec: &RunRecord, samples: Option<&[Sample]>) -> Value {
+    let mut rm = Map::new();
+    rm.insert("index".into(), json!(rec.index));
+    rm.insert("start".into(), point(rec.start.position));
+    rm.insert("heading_deg".into(), round(rec.start.heading.degrees(), 2));
+    rm.insert("target".into(), point(rec.target));
+    rm.insert("outcome".into(), json!(rec.outcome.name()));
+    rm.insert("class".into(), json!(rec.class.name()));
+    rm.insert("time_s".into(), round(rec.time_s, 3));
+    rm.insert("path_length_m".into(), round(rec.path_length_m, 2));
+    rm.insert("min_clearance_m".into(), round(rec.min_clearance_m, 3));
+    rm.insert(
+        "min_target_distance_m".into(),
+        round(rec.min_target_distance_m, 3),
+    );
+    rm.insert("collision".into(), collision(&rec.collision));
+    rm.insert("transition_count".into(), json!(rec.transitions));
+    rm.insert("transitions".into(), json!([]));
+    match samples {
+        Some(s) if !s.is_empty() => {
+            rm.insert("path".into(), json!([]));
+            rm.insert("trace".into(), trace(s));
+        }
+        _ => {
+            rm.insert(
+                "path".into(),
+                Value::Array(rec.path.iter().map(|&p| point(p)).collect()),
+            );
+            rm.insert("trace".into(), Value::Null);
+        }
+    }
+    Value::Object(rm)
+}
+
+/// The data of a batch report.
+pub(crate) fn batch_data(world: &World, view: &BatchView) -> Map<String, Value> {
+    let mut m = Map::new();
+    let mut bounds = None;
+    world_data(world, &mut m, &mut bounds);
+    let mut runs = Vec::with_capacity(view.batch.runs.len());
+    for rec in &view.batch.runs {
+        let samples = view
+            .trajectories
+            .iter()
+            .find(|t| t.run == rec.index)
+            .map(|t| t.samples);
+        extend(&mut bounds, rec.path.iter().copied());
+        extend(&mut bounds, [rec.start.position, rec.target]);
+        if let Some(s) = samples {
+            extend(&mut bounds, s.iter().map(|s| s.position));
+        }
+        runs.push(record(rec, samples));
+    }
+    let skipped: Vec<Value> = view
+        .batch
+        .skipped
+        .iter()
+        .map(|s| json!({"index": s.index, "start": point(s.start), "reason": s.reason}))
+        .collect();
+    extend(&mut bounds, view.batch.skipped.iter().map(|s| s.start));
+    m.insert("sensor_range_m".into(), round(view.sensor_range_m, 3));
+    m.insert("target_track".into(), Value::Null);
+    m.insert("runs".into(), Value::Array(runs));
+    m.insert("skipped".into(), Value::Array(skipped));
+    finish("batch", &view.title, m, bounds)
+}

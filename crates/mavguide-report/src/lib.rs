@@ -1,0 +1,113 @@
+//! Interactive HTML reports of mavguide flights and batches.
+//!
+//! [`run_report`] and [`batch_report`] each return one complete, self-contained HTML document:
+//! the style sheet and a small hand-written vanilla-JavaScript viewer are inlined, and the data
+//! (buildings, walls, runs, trajectories) is embedded as a JSON blob in a
+//! `<script type="application/json" id="report-data">` element. Nothing is fetched: the file
+//! works when opened from disk with no network.
+//!
+//! The viewer draws the map as SVG (east right, north up, equal aspect; drag to pan, wheel or the
+//! +/- buttons to zoom). For a flight with a recorded trajectory it adds a time slider and a
+//! play button that move the aircraft along its path and show the guidance state, the two sensor
+//! rays (direct path along the heading, line of sight toward the target) and the wall being
+//! processed. For a batch it adds a sortable table of runs; clicking a row (or a path on the map)
+//! shows that run.
+//!
+//! Long trajectories are decimated to about [`MAX_SAMPLES`] samples, always keeping the samples
+//! on either side of a change of state or of processed obstacle, so that the state display stays
+//! right.
+//!
+//! Stable element ids for scripts and tests: `#map`, `#trajectory`, `#aircraft`, `#state`,
+//! `#time`, `#slider`, `#play`, `#runs`, `#ray-path`, `#ray-los`, `#processing`, `#details`;
+//! building outlines have the class `building`, walls `wall`, batch paths `run-path`.
+
+#![deny(missing_docs)]
+
+mod data;
+mod html;
+
+use mavguide_experiments::BatchResult;
+use mavguide_sim::{FlightResult, Sample, TargetTrack};
+use mavguide_world::World;
+
+pub use data::decimation_indices;
+
+/// Trajectories longer than this many samples are decimated (every k-th sample, plus the
+/// samples around state changes).
+pub const MAX_SAMPLES: usize = 20_000;
+
+/// The id of the `<script type="application/json">` element holding the report's data.
+pub const DATA_ELEMENT_ID: &str = "report-data";
+
+/// One flight to report.
+#[derive(Clone, Debug)]
+pub struct RunView<'a> {
+    /// The flight, flown with `record_trajectory` on (without a trajectory the report shows the
+    /// map and the numbers only).
+    pub result: &'a FlightResult,
+    /// The target's motion, for the target marker and a moving target's track.
+    pub target: &'a TargetTrack,
+    /// The sensors' range, metres: the length of the sensor rays.
+    pub sensor_range_m: f64,
+    /// The page's title.
+    pub title: String,
+}
+
+/// A full trajectory for one run of a batch, so that the time slider works for it.
+#[derive(Clone, Copy, Debug)]
+pub struct RunTrajectory<'a> {
+    /// The run's [`RunRecord::index`](mavguide_experiments::RunRecord::index).
+    pub run: usize,
+    /// Its recorded samples.
+    pub samples: &'a [Sample],
+}
+
+/// A batch of runs to report.
+#[derive(Clone, Debug)]
+pub struct BatchView<'a> {
+    /// The batch.
+    pub batch: &'a BatchResult,
+    /// The page's title.
+    pub title: String,
+    /// The sensors' range, metres, for the sensor rays of runs with a trajectory.
+    pub sensor_range_m: f64,
+    /// Full trajectories for some runs (any number, possibly none). Runs without one are shown
+    /// by their decimated `path`, statically.
+    pub trajectories: Vec<RunTrajectory<'a>>,
+}
+
+impl<'a> BatchView<'a> {
+    /// A view of `batch` titled `title`, with the thesis's 20 m sensors and no full trajectories.
+    pub fn new(batch: &'a BatchResult, title: impl Into<String>) -> Self {
+        Self {
+            batch,
+            title: title.into(),
+            sensor_range_m: 20.0,
+            trajectories: Vec::new(),
+        }
+    }
+}
+
+/// The report of one flight: a complete HTML document.
+pub fn run_report(world: &World, run: &RunView) -> String {
+    let data = data::run_data(world, run);
+    html::document(&run.title, "run", &data)
+}
+
+/// The report of a batch: a complete HTML document.
+pub fn batch_report(world: &World, batch: &BatchView) -> String {
+    let data = data::batch_data(world, batch);
+    html::document(&batch.title, "batch", &data)
+}
+
+/// The JSON data embedded in a report made by [`run_report`] or [`batch_report`], parsed back;
+/// `None` if `html` holds no such blob. For tests and tools reading reports.
+pub fn embedded_data(html: &str) -> Option<serde_json::Value> {
+    let open = format!("<script type=\"application/json\" id=\"{DATA_ELEMENT_ID}\">");
+    let start = html.find(&open)? + open.len();
+    let len = html[start..].find("</script>")?;
+    serde_json::from_str(&html[start..start + len]).ok()
+}
+
+#[cfg(test)]
+mod tests;

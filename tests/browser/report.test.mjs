@@ -1,0 +1,309 @@
+// Opens mavguide's HTML reports (run.html and batch.html, as written by
+// `cargo run -p mavguide-report --example write_reports -- DIR`) in headless Chromium and checks
+// that they work: the map, the time slider, play, the batch table. Saves run.png and batch.png
+// next to the reports. Usage: node tests/browser/report.test.mjs DIR
+import { chromium } from 'playwright-core';
+import { readFileSync, existsSync } from 'node:fs';
+import { resolve, join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+
+const dir = resolve(process.argv[2] || 'target/browser-test');
+const executablePath = process.env.CHROMIUM || '/usr/bin/chromium';
+let passed = 0;
+let failed = 0;
+
+function check(name, ok, detail) {
+  if (ok) {
+    passed++;
+    console.log(`ok   ${name}`);
+  } else {
+    failed++;
+    console.log(`FAIL ${name}${detail === undefined ? '' : ': ' + detail}`);
+  }
+}
+
+// The JSON blob a report embeds, read from the file as the page would.
+function embedded(file) {
+  const html = readFileSync(file, 'utf8');
+  const m = html.match(/<script type="application\/json" id="report-data">([\s\S]*?)<\/script>/);
+  if (!m) throw new Error(`${file}: no embedded data`);
+  return JSON.parse(m[1]);
+}
+
+// A page that records console messages, uncaught errors and every request it makes.
+async function open(browser, file) {
+  const page = await browser.newPage({ viewport: { width: 1400, height: 860 } });
+  const log = { console: [], errors: [], requests: [] };
+  page.on('console', (msg) => log.console.push({ type: msg.type(), text: msg.text() }));
+  page.on('pageerror', (err) => log.errors.push(String(err)));
+  page.on('request', (req) => log.requests.push(req.url()));
+  await page.goto(pathToFileURL(file).href);
+  await page.waitForSelector('body[data-ready="1"]', { timeout: 10000 });
+  return { page, log };
+}
+
+function checkClean(name, log) {
+  const bad = log.console.filter((m) => m.type === 'error' || m.type === 'warning');
+  check(`${name}: no console errors or warnings`, bad.length === 0, JSON.stringify(bad));
+  check(`${name}: no uncaught page errors`, log.errors.length === 0, JSON.stringify(log.errors));
+  const remote = log.requests.filter((u) => !u.startsWith('file:') && !u.startsWith('data:'));
+  check(`${name}: nothing fetched from the network`, remote.length === 0, JSON.stringify(remote));
+}
+
+const attr = (page, sel, name) => page.$eval(sel, (e, n) => e.getAttribute(n), name);
+const text = (page, sel) => page.$eval(sel, (e) => e.textContent.trim());
+const visible = (page, sel) => page.$eval(sel, (e) => !e.classList.contains('hidden') && e.getBBox().width + e.getBBox().height > 0);
+
+async function setSlider(page, t) {
+  await page.$eval('#slider', (s, v) => {
+    s.value = String(v);
+    s.dispatchEvent(new Event('input', { bubbles: true }));
+  }, t);
+}
+
+async function aircraftPos(page) {
+  return page.$eval('#aircraft', (g) => ({
+    transform: g.getAttribute('transform'),
+    east: parseFloat(g.getAttribute('data-east')),
+    north: parseFloat(g.getAttribute('data-north')),
+  }));
+}
+
+// The state at time t according to the embedded trace (the last sample at or before t).
+function stateAt(data, trace, t) {
+  let i = 0;
+  while (i + 1 < trace.t.length && trace.t[i + 1] <= t) i++;
+  return { name: data.states[trace.s[i]], i };
+}
+
+function lineLength(l) {
+  return Math.hypot(l.x2 - l.x1, l.y2 - l.y1);
+}
+const lineOf = (page, sel) => page.$eval(sel, (e) => ({
+  x1: +e.getAttribute('x1'), y1: +e.getAttribute('y1'), x2: +e.getAttribute('x2'), y2: +e.getAttribute('y2'),
+}));
+const viewBox = async (page) => (await attr(page, '#map', 'viewBox')).split(/\s+/).map(Number);
+
+async function testRun(browser) {
+  const file = join(dir, 'run.html');
+  const data = embedded(file);
+  const run = data.runs[0];
+  const trace = run.trace;
+  const { page, log } = await open(browser, file);
+
+  const box = await page.$eval('#map', (e) => { const r = e.getBoundingClientRect(); return [r.width, r.height]; });
+  check('run: #map has a non-zero size', box[0] > 100 && box[1] > 100, JSON.stringify(box));
+  const buildings = await page.$$eval('#map .building', (es) => es.length);
+  check('run: the map draws every building', buildings === data.buildings.length && buildings > 0,
+    `${buildings} drawn, ${data.buildings.length} in the data`);
+  const bbox = await page.$eval('#map .building', (e) => { const b = e.getBBox(); return { width: b.width, height: b.height }; });
+  check('run: the building has an area on the map', bbox.width > 1 && bbox.height > 1, JSON.stringify(bbox));
+  const d = await attr(page, '#trajectory', 'd');
+  check('run: #trajectory is a non-empty path', d && d.length > 20 && (d.match(/L/g) || []).length > 10, String(d).slice(0, 60));
+  check('run: the data has a trace', trace && trace.t.length > 100, trace && trace.t.length);
+
+  // t = 0 and a later time in a different state, read from the embedded transitions.
+  const s0 = stateAt(data, trace, 0).name;
+  check('run: #state at t = 0 is the first state', (await text(page, '#state')) === s0, `${await text(page, '#state')} vs ${s0}`);
+  const ts = run.transitions;
+  const k = ts.findIndex((tr, i) => i > 0 && tr.to !== s0 && tr.to === 'HEAD_TO_CORNER');
+  const pick = k > 0 ? k : ts.findIndex((tr, i) => i > 0 && tr.to !== s0);
+  check('run: the flight changes state', pick > 0, JSON.stringify(ts.map((t) => t.to)));
+  const tA = ts[pick].t_s;
+  const tB = pick + 1 < ts.length ? ts[pick + 1].t_s : run.time_s;
+  const tMid = (tA + tB) / 2;
+  const expected = stateAt(data, trace, tMid).name;
+  const before = await aircraftPos(page);
+  await setSlider(page, tMid);
+  const after = await aircraftPos(page);
+  const shown = await text(page, '#state');
+  check(`run: at t = ${tMid.toFixed(2)} s #state shows ${expected}`, shown === expected && shown !== s0, shown);
+  check('run: the aircraft moved with the slider', after.transform !== before.transform &&
+    Math.hypot(after.east - before.east, after.north - before.north) > 1, `${before.transform} -> ${after.transform}`);
+  const i = stateAt(data, trace, tMid).i;
+  check('run: the aircraft is at the trace position', Math.hypot(after.east - trace.e[i], after.north - trace.n[i]) < 0.5,
+    `(${after.east}, ${after.north}) vs (${trace.e[i]}, ${trace.n[i]})`);
+  const shownT = parseFloat((await text(page, '#time')).replace(/^t = /, ''));
+  check('run: #time shows the slider time', Math.abs(shownT - tMid) < 0.006, `${await text(page, '#time')} vs ${tMid}`);
+
+  // Sensor rays: the direct path along the heading, the sensor range long; line of sight toward
+  // the target, no longer than the range.
+  const R = data.sensor_range_m;
+  const rp = await lineOf(page, '#ray-path');
+  const rl = await lineOf(page, '#ray-los');
+  check('run: #ray-path is the sensor range long', (await visible(page, '#ray-path')) && Math.abs(lineLength(rp) - R) < 0.01, lineLength(rp));
+  const h = trace.h[i] * Math.PI / 180;
+  const dirOk = Math.abs((rp.x2 - rp.x1) / R - Math.sin(h)) < 0.05 && Math.abs(-(rp.y2 - rp.y1) / R - Math.cos(h)) < 0.05;
+  check('run: #ray-path points along the heading (north up)', dirOk, JSON.stringify(rp));
+  const dist = Math.hypot(trace.te[i] - after.east, trace.tn[i] - after.north);
+  check('run: #ray-los is min(range, distance to target) long', (await visible(page, '#ray-los')) &&
+    Math.abs(lineLength(rl) - Math.min(R, dist)) < 0.05, `${lineLength(rl)} vs ${Math.min(R, dist)}`);
+  const toT = [trace.te[i] - rl.x1, -trace.tn[i] - rl.y1];
+  const cross = (rl.x2 - rl.x1) * toT[1] - (rl.y2 - rl.y1) * toT[0];
+  check('run: #ray-los points at the target', Math.abs(cross) / (lineLength(rl) * Math.hypot(...toT) || 1) < 0.01, cross);
+
+  // The obstacle being processed is highlighted when there is one.
+  const pi = trace.p.findIndex((p) => p >= 0);
+  if (pi >= 0) {
+    await setSlider(page, trace.t[pi] + 1e-6);
+    const w = data.walls[trace.p[pi]];
+    const pl = await lineOf(page, '#processing');
+    check('run: the processed wall is highlighted', (await visible(page, '#processing')) &&
+      Math.abs(pl.x1 - w[0]) < 1e-6 && Math.abs(pl.y1 + w[1]) < 1e-6, JSON.stringify([pl, w]));
+  } else {
+    check('run: the flight processes some wall', false, 'no sample has a processed obstacle');
+  }
+  await setSlider(page, 0);
+  check('run: back at t = 0 nothing is processed', trace.p[0] >= 0 || !(await visible(page, '#processing')));
+
+  // Pan and zoom.
+  const vb0 = await viewBox(page);
+  await page.click('#zoom-in');
+  const vb1 = await viewBox(page);
+  check('run: + zooms in (equal aspect kept)', vb1[2] < vb0[2] * 0.9 &&
+    Math.abs(vb1[2] / vb1[3] - box[0] / box[1]) < 0.01, `${vb0} -> ${vb1}`);
+  await page.mouse.move(box[0] / 2, box[1] / 2 + 60);
+  await page.mouse.wheel(0, 300);
+  await page.waitForTimeout(100);
+  const vb2 = await viewBox(page);
+  check('run: the wheel zooms out', vb2[2] > vb1[2] * 1.1, `${vb1} -> ${vb2}`);
+  await page.mouse.down();
+  await page.mouse.move(box[0] / 2 + 120, box[1] / 2 + 100, { steps: 5 });
+  await page.mouse.up();
+  const vb3 = await viewBox(page);
+  check('run: dragging pans the map', vb3[0] < vb2[0] - 1 && vb3[1] < vb2[1] - 1 && Math.abs(vb3[2] - vb2[2]) < 1e-6, `${vb2} -> ${vb3}`);
+  await page.click('#zoom-fit');
+
+  // Play: time advances, pause stops it.
+  const t0 = parseFloat(await page.$eval('#slider', (s) => s.value));
+  await page.click('#play');
+  await page.waitForTimeout(700);
+  const t1 = parseFloat(await page.$eval('#slider', (s) => s.value));
+  check('run: play advances the time', t1 > t0 + 0.3, `${t0} -> ${t1}`);
+  await page.click('#play');
+  const t2 = parseFloat(await page.$eval('#slider', (s) => s.value));
+  await page.waitForTimeout(300);
+  const t3 = parseFloat(await page.$eval('#slider', (s) => s.value));
+  check('run: pause stops it', t3 === t2, `${t2} -> ${t3}`);
+
+  // A picture at an interesting moment: the middle of the chosen state.
+  await setSlider(page, tMid);
+  await page.screenshot({ path: join(dir, 'run.png') });
+  checkClean('run', log);
+  await page.close();
+}
+
+async function rowOrder(page) {
+  return page.$$eval('#runs tbody tr', (rs) => rs.map((r) => r.getAttribute('data-run')).join(','));
+}
+
+async function testBatch(browser) {
+  const file = join(dir, 'batch.html');
+  const data = embedded(file);
+  const { page, log } = await open(browser, file);
+
+  const rows = await page.$$eval('#runs tbody tr', (rs) => rs.length);
+  check('batch: the table has one row per run', rows === data.runs.length && rows > 2, `${rows} rows, ${data.runs.length} runs`);
+  const paths = await page.$$eval('#map .run-path', (ps) => ps.length);
+  check('batch: the map draws every run\'s path', paths === data.runs.length, paths);
+  check('batch: the map draws the building(s)', (await page.$$eval('#map .building', (es) => es.length)) === data.buildings.length);
+  const colours = await page.$$eval('#map .run-path', (ps) => new Set(ps.map((p) => getComputedStyle(p).stroke)).size);
+  const outcomes = new Set(data.runs.map((r) => r.outcome)).size;
+  check('batch: paths are coloured by outcome', colours === outcomes, `${colours} colours, ${outcomes} outcomes`);
+
+  // Click a run without a trajectory, then one with.
+  const plain = data.runs.findIndex((r) => !r.trace);
+  const traced = data.runs.findIndex((r) => r.trace);
+  check('batch: the data has runs with and without trajectories', plain >= 0 && traced >= 0, `${plain} ${traced}`);
+  const rowSel = (pos) => `#runs tbody tr[data-pos="${pos}"]`;
+  const details0 = await text(page, '#details');
+  await page.click(rowSel(plain));
+  check('batch: the clicked row is selected', await page.$eval(rowSel(plain), (r) => r.classList.contains('selected')));
+  const details1 = await text(page, '#details');
+  check('batch: the details panel shows the run', details1 !== details0 && details1.includes(`Run ${data.runs[plain].index}`), details1.slice(0, 80));
+  const d1 = await attr(page, '#trajectory', 'd');
+  check('batch: #trajectory shows the run\'s path', d1 && d1.length > 20);
+  const dimmed = await page.$$eval('#map .run-path.dim', (ps) => ps.length);
+  check('batch: the other runs are dimmed', dimmed === data.runs.length - 1, dimmed);
+  check('batch: the slider is off for a run without a trajectory', await page.$eval('#slider', (s) => s.disabled));
+
+  await page.click(rowSel(traced));
+  const d2 = await attr(page, '#trajectory', 'd');
+  check('batch: another row changes the shown path', d2 && d2 !== d1);
+  check('batch: only the new row is selected', (await page.$$eval('#runs tbody tr.selected', (rs) => rs.map((r) => r.getAttribute('data-pos')))).join() === String(traced));
+  check('batch: the slider works for a run with a trajectory', !(await page.$eval('#slider', (s) => s.disabled)));
+  const tr = data.runs[traced].trace;
+  const change = tr.s.findIndex((s) => s !== tr.s[0]);
+  if (change > 0) {
+    const before = await aircraftPos(page);
+    await setSlider(page, tr.t[change] + 1e-6);
+    const shown = await text(page, '#state');
+    const after = await aircraftPos(page);
+    check('batch: the slider moves the aircraft and the state', shown === data.states[tr.s[change]] && after.transform !== before.transform, shown);
+  } else {
+    check('batch: the traced run changes state', false);
+  }
+
+  // Clicking a path on the map selects its run.
+  const other = data.runs.findIndex((r, k) => k !== traced && k !== plain);
+  await page.$eval(`#map .run-path[data-pos="${other}"]`, (p) => {
+    const o = { bubbles: true, button: 0, pointerId: 1, isPrimary: true, clientX: 5, clientY: 5 };
+    p.dispatchEvent(new PointerEvent('pointerdown', o));
+    p.dispatchEvent(new PointerEvent('pointerup', o));
+  });
+  check('batch: clicking a path on the map selects its row', await page.$eval(rowSel(other), (r) => r.classList.contains('selected')));
+
+  // Sorting.
+  const order0 = await rowOrder(page);
+  await page.click('#runs th[data-key="time_s"]');
+  const order1 = await rowOrder(page);
+  const times = await page.$$eval('#runs tbody tr', (rs) => rs.map((r) => parseFloat(r.children[5].textContent)));
+  check('batch: clicking "time" sorts the rows by time', order1 !== order0 && times.every((t, k) => k === 0 || times[k - 1] <= t), times.join(' '));
+  await page.click('#runs th[data-key="time_s"]');
+  const order2 = await rowOrder(page);
+  const times2 = await page.$$eval('#runs tbody tr', (rs) => rs.map((r) => parseFloat(r.children[5].textContent)));
+  check('batch: clicking it again reverses the order', order2 !== order1 && times2.every((t, k) => k === 0 || times2[k - 1] >= t), times2.join(' '));
+  check('batch: the header shows the sort direction', await page.$eval('#runs th[data-key="time_s"]', (t) => t.classList.contains('sorted-desc')));
+  await page.click('#runs th[data-key="index"]');
+  check('batch: sorting by run restores the order', (await rowOrder(page)) === order0);
+
+  // The picture: a failed run if there is one, else the traced one, mid-flight.
+  const fail = data.runs.findIndex((r) => r.outcome !== 'reached' && r.trace);
+  const showPos = fail >= 0 ? fail : traced;
+  await page.click(rowSel(showPos));
+  const st = data.runs[showPos].trace;
+  await setSlider(page, st.t[Math.floor(st.t.length * 0.6)]);
+  await page.screenshot({ path: join(dir, 'batch.png') });
+  checkClean('batch', log);
+  await page.close();
+}
+
+async function main() {
+  for (const f of ['run.html', 'batch.html']) {
+    if (!existsSync(join(dir, f))) throw new Error(`${join(dir, f)} is missing: run the write_reports example first`);
+  }
+  const browser = await chromium.launch({
+    executablePath,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  try {
+    await testRun(browser);
+    await testBatch(browser);
+  } finally {
+    await browser.close();
+  }
+}
+
+main().then(
+  () => {
+    console.log(`${passed} passed, ${failed} failed`);
+    process.exit(failed ? 1 : 0);
+  },
+  (err) => {
+    console.log(`FAIL ${err && err.stack ? err.stack : err}`);
+    failed++;
+    console.log(`${passed} passed, ${failed} failed`);
+    process.exit(1);
+  },
+);
