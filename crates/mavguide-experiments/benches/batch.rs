@@ -32,10 +32,7 @@ fn main() {
             "kinematic",
             VehicleModel::Kinematic(KinematicParams::default()),
         ),
-        (
-            "mav6dof",
-            VehicleModel::Mav6dof(Box::default()),
-        ),
+        ("mav6dof", VehicleModel::Mav6dof(Box::default())),
     ] {
         let template = Scenario {
             start: Pose {
