@@ -179,3 +179,35 @@ fn run_check_json(map: &std::path::Path) -> Value {
     assert!(out.status.success());
     serde_json::from_slice(&out.stdout).unwrap()
 }
+
+/// Found while testing the HTML report: in thesis mode a ray that passes exactly through a
+/// building's corner sees neither wall meeting there, because `get_dist_array.m` accepts a
+/// crossing only strictly between a wall's endpoints. Faithful to the m-files, documented in
+/// docs/thesis-mapping.md; the exact sensor model does not have the blind spot.
+#[test]
+fn thesis_rays_through_a_corner_see_neither_wall_but_exact_ones_do() {
+    let map = examples().join("single-building.geojson");
+    let args = |model: &str| {
+        vec![
+            "run".to_owned(),
+            "--map".to_owned(),
+            map.to_str().unwrap().to_owned(),
+            "--start".to_owned(),
+            "100,100".to_owned(),
+            "--heading".to_owned(),
+            "-90".to_owned(),
+            "--target".to_owned(),
+            "-100,100".to_owned(),
+            "--sensor-model".to_owned(),
+            model.to_owned(),
+        ]
+    };
+    let a = args("thesis");
+    let v = run_json(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    // Both rays run along north = 100 through the corner at (39, 100): never detected.
+    assert_eq!(v["outcome"], "collided", "{v:#}");
+    assert_eq!(states(&v), ["STRAIGHT"]);
+    let a = args("exact");
+    let v = run_json(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(v["outcome"], "reached", "{v:#}");
+}
