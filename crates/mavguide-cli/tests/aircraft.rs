@@ -1,36 +1,10 @@
 //! The 6-DOF aircraft through the command line: the examples flown with `--vehicle mav6dof`, and
 //! `mavguide analyze` (issue 3's "Done when").
 
+mod common;
+use common::*;
+
 use assert_cmd::Command;
-use serde_json::Value;
-use std::path::PathBuf;
-
-fn examples() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = Command::cargo_bin("mavguide")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "mavguide {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn states(v: &Value) -> Vec<String> {
-    v["transitions"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|t| t["to"].as_str().unwrap().to_owned())
-        .collect()
-}
 
 /// Issue 3: the Figure 3.4.6 example flown with `mav6dof` still reaches the target with the same
 /// state sequence.

@@ -1,11 +1,10 @@
 //! Bad input exits 2 with a message naming the file and the problem, and never panics.
 
+mod common;
+use common::*;
+
 use assert_cmd::Command;
 use std::path::{Path, PathBuf};
-
-fn examples() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
-}
 
 /// Runs mavguide, expects exit 2, returns stderr.
 fn fails_with_2(args: &[&str]) -> String {

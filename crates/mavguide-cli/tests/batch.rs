@@ -1,20 +1,14 @@
 //! `mavguide batch` through the binary: the DESIGN.md summary, CSV rows, determinism across
 //! thread counts (byte for byte), sweeps.
 
-use assert_cmd::Command;
+mod common;
+use common::*;
+
 use serde_json::Value;
 use std::path::PathBuf;
 
 fn map() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/single-building.geojson")
-}
-
-fn mavguide(args: &[&str]) -> std::process::Output {
-    Command::cargo_bin("mavguide")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 const AREA: &str = "-100,-20,100,220";

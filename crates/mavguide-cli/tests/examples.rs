@@ -1,33 +1,17 @@
 //! The bundled examples, flown through the `mavguide` binary as a user would.
 
+mod common;
+use common::*;
+
+/// `mavguide args... --json`.
+fn run_json(args: &[&str]) -> serde_json::Value {
+    let mut a = args.to_vec();
+    a.push("--json");
+    json(&a)
+}
+
 use assert_cmd::Command;
 use serde_json::Value;
-use std::path::PathBuf;
-
-fn examples() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
-}
-
-fn run_json(args: &[&str]) -> Value {
-    let out = Command::cargo_bin("mavguide")
-        .unwrap()
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "mavguide {args:?} failed: {stderr}");
-    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
-}
-
-fn states(v: &Value) -> Vec<String> {
-    v["transitions"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|t| t["to"].as_str().unwrap().to_owned())
-        .collect()
-}
 
 /// Issue 2: Figure 3.4.6's narrative (section 3.4.12), state for state, and the target reached.
 #[test]

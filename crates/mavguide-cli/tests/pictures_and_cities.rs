@@ -1,26 +1,11 @@
 //! `gen city`, `run --plot`, `plot` and `batch --plot` through the binary.
 
+mod common;
+use common::*;
+
 use assert_cmd::Command;
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-
-fn examples() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
-}
-
-fn ok(args: &[&str]) -> std::process::Output {
-    let out = Command::cargo_bin("mavguide")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "mavguide {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
+use std::path::Path;
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()

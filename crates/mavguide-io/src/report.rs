@@ -50,6 +50,8 @@ pub struct TransitionReport {
     pub east: f64,
     /// m.
     pub north: f64,
+    /// Heading then, degrees (an extension of DESIGN.md).
+    pub heading_deg: f64,
 }
 
 impl RunReport {
@@ -64,6 +66,7 @@ impl RunReport {
                 to: t.to.name(),
                 east: t.position.east,
                 north: t.position.north,
+                heading_deg: t.heading.degrees(),
             })
             .collect();
         RunReport {

@@ -1,0 +1,167 @@
+//! `mavguide analyze`: the 6-DOF aircraft's trim, step response, turn capability and modes.
+
+use super::{print_json, write_picture};
+use crate::args::{AircraftArgs, AnalyzeArgs, AnalyzeWhat, PictureArgs};
+use crate::Failure;
+use std::path::Path;
+
+fn aircraft_params(a: &AircraftArgs) -> Result<mavguide_mav6dof::MavParams, Failure> {
+    match &a.params {
+        None => Ok(mavguide_mav6dof::MavParams::default()),
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?;
+            mavguide_mav6dof::MavParams::from_toml_str(&text)
+                .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))
+        }
+    }
+}
+
+pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
+    use mavguide_mav6dof::analysis;
+    let bad = |e: mavguide_mav6dof::Mav6DofError| Failure::Input(e.to_string());
+    match a.what {
+        AnalyzeWhat::Trim { speed, aircraft } => {
+            let p = aircraft_params(&aircraft)?;
+            let t = analysis::trim_level(&p, speed).map_err(bad)?;
+            if aircraft.json {
+                print_json(&t);
+            } else {
+                println!("level trim at {:.2} m/s:", t.speed_mps);
+                println!("  alpha     {:8.3} deg", t.alpha_deg);
+                println!("  elevator  {:8.3} deg", t.elevator_deg);
+                println!("  throttle  {:8.4}", t.throttle);
+                println!("  thrust    {:8.4} N", t.thrust_n);
+                println!("  CL        {:8.4}", t.cl);
+                println!("  CD        {:8.4}", t.cd);
+            }
+        }
+        AnalyzeWhat::Step {
+            yaw_rate,
+            duration,
+            plot,
+            aircraft,
+        } => {
+            let p = aircraft_params(&aircraft)?;
+            let r = analysis::step_response(&p, yaw_rate, duration).map_err(bad)?;
+            if let Some(path) = &plot {
+                write_step_plot(path, &r)?;
+            }
+            if aircraft.json {
+                let mut v = serde_json::to_value(&r).expect("json");
+                v.as_object_mut().expect("object").remove("series");
+                print_json(&v);
+            } else {
+                let ms =
+                    |x: Option<f64>| x.map_or("never".to_owned(), |s| format!("{:.1} ms", s * 1e3));
+                println!(
+                    "heading-rate step to {:.3} rad/s from level trim:",
+                    r.command_rps
+                );
+                println!("  rise to 90 % (heading rate) {}", ms(r.rise_time_90_s));
+                println!(
+                    "  rise to 90 % (body yaw rate) {}",
+                    ms(r.yaw_rate_rise_time_90_s)
+                );
+                println!(
+                    "  rise to 90 % (course rate)  {}",
+                    ms(r.course_rate_rise_time_90_s)
+                );
+                println!(
+                    "  overshoot                   {:.1} %",
+                    100.0 * r.overshoot_frac
+                );
+                println!("  max bank                    {:.1} deg", r.max_bank_deg);
+                println!("  max rudder                  {:.1} deg", r.max_rudder_deg);
+                println!(
+                    "  altitude band               {:.2} to {:.2} m",
+                    r.altitude_min_m, r.altitude_max_m
+                );
+                println!("  steady: heading rate {:.3} rad/s, bank {:.1} deg, alpha {:.2} deg, elevator {:.2} deg, airspeed {:.2} m/s",
+                    r.final_heading_rate_rps, r.final_bank_deg, r.final_alpha_deg, r.final_elevator_deg, r.final_airspeed_mps);
+            }
+        }
+        AnalyzeWhat::TurnCapability { speeds, aircraft } => {
+            let p = aircraft_params(&aircraft)?;
+            let rows = analysis::turn_capability(&p, &speeds).map_err(bad)?;
+            if aircraft.json {
+                print_json(&serde_json::json!({ "rows": rows }));
+            } else {
+                println!(
+                    "turn capability (Figure 4.2.1; formula with the 1/2 of the dynamic pressure):"
+                );
+                println!(
+                    "{:>9} {:>12} {:>14} {:>12} {:>16}",
+                    "speed m/s", "n max", "max rate rad/s", "min radius m", "sustained rad/s"
+                );
+                for r in rows {
+                    println!(
+                        "{:>9.1} {:>12.2} {:>14.2} {:>12.2} {:>16.2}",
+                        r.speed_mps,
+                        r.load_factor_max,
+                        r.max_turn_rate_rps,
+                        r.min_radius_m,
+                        r.sustained_turn_rate_rps
+                    );
+                }
+            }
+        }
+        AnalyzeWhat::Modes { speed, aircraft } => {
+            let p = aircraft_params(&aircraft)?;
+            let modes = analysis::modes(&p, speed).map_err(bad)?;
+            if aircraft.json {
+                print_json(&serde_json::json!({ "speed_mps": speed, "modes": modes }));
+            } else {
+                println!("open-loop modes about level trim at {speed:.2} m/s:");
+                for m in modes {
+                    println!("  {:<16} {:>9.3} {:>+9.3}i", m.name, m.re, m.im);
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The step response as a time series, through the plotting crate's flight view.
+fn write_step_plot(
+    path: &Path,
+    r: &mavguide_mav6dof::StepReport,
+) -> Result<(), Failure> {
+    use mavguide_core::{Heading, State, Vec2, YawRate};
+    let mut heading = 0.0;
+    let mut last_t = 0.0;
+    let samples: Vec<mavguide_sim::Sample> = r
+        .series
+        .iter()
+        .map(|&(t, rate, bank_deg, altitude)| {
+            heading += rate * (t - last_t);
+            last_t = t;
+            mavguide_sim::Sample {
+                t_s: t,
+                position: Vec2::default(),
+                heading: Heading::from_radians(heading),
+                yaw_rate_cmd: YawRate::from_rps(r.command_rps),
+                yaw_rate: YawRate::from_rps(rate),
+                state: State::Straight,
+                processing: None,
+                target: Vec2::default(),
+                telemetry: mavguide_vehicle::Telemetry {
+                    altitude_m: Some(altitude),
+                    bank_rad: Some(bank_deg.to_radians()),
+                    ..Default::default()
+                },
+            }
+        })
+        .collect();
+    let target = mavguide_sim::TargetTrack::Fixed(Vec2::default());
+    let view = mavguide_plot::FlightView {
+        samples: &samples,
+        transitions: &[],
+        collision: None,
+        target: &target,
+        label: Some(format!("heading-rate step to {:.2} rad/s", r.command_rps)),
+    };
+    write_picture(path, &PictureArgs::default(), |opts, format| {
+        mavguide_plot::time_series(&view, None, opts, format)
+    })
+}

@@ -1,0 +1,329 @@
+//! `mavguide batch`: the thesis's protocol, random pairs, sweeps.
+
+use super::{apply_flags, input, read_map, write_file, write_picture};
+use crate::args::{BatchArgs, ProtocolArg};
+use crate::Failure;
+use mavguide_io::{BatchReport, BatchRows, ScenarioSource};
+use mavguide_world::Bounds;
+use std::path::Path;
+
+pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
+    if !(a.spacing.is_finite() && a.spacing > 0.0) {
+        return Err(Failure::Input(format!(
+            "--spacing must be a positive number of metres, got {}",
+            a.spacing
+        )));
+    }
+    if !(a.min_distance.is_finite() && a.min_distance >= 0.0) {
+        return Err(Failure::Input(format!(
+            "--min-distance must be >= 0, got {}",
+            a.min_distance
+        )));
+    }
+    if a.threads == Some(0) {
+        return Err(Failure::Input("--threads must be at least 1".into()));
+    }
+    let source = match &a.scenario {
+        Some(p) => ScenarioSource::read(p).map_err(input)?,
+        None => ScenarioSource::default(),
+    };
+    let origin = a
+        .scenario
+        .as_ref()
+        .map_or_else(|| "command line".to_owned(), |p| p.display().to_string());
+    // One batch per sweep value, or one batch.
+    let (sweep_param, sweep_values): (Option<String>, Vec<Option<String>>) = match &a.sweep {
+        None => (None, vec![None]),
+        Some(spec) => {
+            let (param, values) = spec.split_once('=').ok_or_else(|| {
+                Failure::Input(format!("--sweep: expected PARAM=v1,v2,..., got `{spec}`"))
+            })?;
+            let values: Vec<Option<String>> = values
+                .split(',')
+                .map(|v| v.trim())
+                .filter(|v| !v.is_empty())
+                .map(|v| Some(v.to_owned()))
+                .collect();
+            if values.is_empty() {
+                return Err(Failure::Input(format!("--sweep {param}: no values given")));
+            }
+            (Some(param.trim().to_owned()), values)
+        }
+    };
+    let mut templates = Vec::new();
+    for value in &sweep_values {
+        let mut src = source.clone();
+        if let (Some(p), Some(v)) = (&sweep_param, value) {
+            if p.starts_with("start.") || p.starts_with("target.") || p == "map" {
+                return Err(Failure::Input(format!(
+                    "--sweep {p}: the batch protocol sets starts, targets and the map"
+                )));
+            }
+            src.set(p, v)
+                .map_err(|e| Failure::Input(format!("--sweep {p}: {e}")))?;
+        }
+        let mut file = src.parse().map_err(input)?;
+        if let Some(m) = &a.map {
+            file.map = Some(m.clone());
+        }
+        apply_flags(&mut file, &a.flags);
+        // The protocol sets every run's start and target.
+        file.start = Default::default();
+        file.target = mavguide_io::TargetSpec {
+            position: Some([0.0, 0.0]),
+            track: None,
+        };
+        let label = match (&sweep_param, value) {
+            (Some(p), Some(v)) => format!("{origin} with {p} = {v}"),
+            _ => origin.clone(),
+        };
+        templates.push(file.build(&label).map_err(input)?);
+    }
+    let map_path = templates[0].map.clone();
+    let map = read_map(&map_path, &a.map_args)?;
+    let world = &map.world;
+    let area = match a.area {
+        Some((w, s, e, n)) => Bounds {
+            min: mavguide_core::Vec2::new(w, s),
+            max: mavguide_core::Vec2::new(e, n),
+        },
+        None => map.area.unwrap_or_else(|| world.bounds()),
+    };
+    let clearance = templates[0].scenario.sim.capture_radius_m;
+    let plan = match a.protocol {
+        ProtocolArg::Perimeter => {
+            mavguide_experiments::perimeter(world, area, a.spacing, clearance)
+        }
+        ProtocolArg::Random => mavguide_experiments::random_pairs(
+            world,
+            area,
+            a.runs,
+            a.seed,
+            a.min_distance,
+            clearance,
+        ),
+    };
+    let threads = a.threads.unwrap_or(0);
+    let total = (plan.runs.len() * templates.len()) as u64;
+    let progress = progress_bar(total, a.json);
+    let mut results = Vec::new();
+    for t in &templates {
+        let tick = || {
+            if let Some(p) = &progress {
+                p.inc(1);
+            }
+        };
+        let r = mavguide_experiments::run_batch(world, &t.scenario, &plan, threads, &tick)
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        results.push(r);
+    }
+    if let Some(p) = &progress {
+        p.finish_and_clear();
+    }
+    if let Some(out) = &a.out {
+        let rows: Vec<BatchRows> = results
+            .iter()
+            .zip(&sweep_values)
+            .map(|(b, v)| BatchRows {
+                sweep: sweep_param.as_deref().zip(v.as_deref()),
+                batch: b,
+            })
+            .collect();
+        mavguide_io::write_runs_csv(out, &rows).map_err(|e| Failure::Other(e.to_string()))?;
+    }
+    if let Some(path) = &a.plot {
+        let runs: Vec<mavguide_plot::BatchRunView> = results[0]
+            .runs
+            .iter()
+            .map(|r| mavguide_plot::BatchRunView {
+                path: &r.path,
+                start: r.start.position,
+                target: r.target,
+                outcome: r.outcome,
+                collision: r.collision.map(|c| c.position),
+            })
+            .collect();
+        write_picture(path, &a.picture, |opts, format| {
+            mavguide_plot::batch_map(world, &runs, opts, format)
+        })?;
+    }
+    if let Some(path) = &a.report {
+        let first = &results[0];
+        // Re-fly the failures (and the first run) with every step recorded, so that the report's
+        // time slider works for them. Deterministic: the same flights as in the batch.
+        let mut chosen: Vec<usize> = first
+            .runs
+            .iter()
+            .filter(|r| r.outcome != mavguide_sim::Outcome::Reached)
+            .map(|r| r.index)
+            .take(12)
+            .collect();
+        if let Some(r) = first.runs.first() {
+            if !chosen.contains(&r.index) {
+                chosen.insert(0, r.index);
+            }
+        }
+        let template = &templates[0].scenario;
+        let mut flown = Vec::new();
+        for r in first.runs.iter().filter(|r| chosen.contains(&r.index)) {
+            let mut s = template.clone();
+            s.start = r.start;
+            s.target = mavguide_sim::TargetTrack::Fixed(r.target);
+            s.sim.record_trajectory = true;
+            let f = mavguide_sim::fly(world, &s).map_err(|e| Failure::Other(e.to_string()))?;
+            flown.push((r.index, f));
+        }
+        let mut view = mavguide_report::BatchView::new(
+            first,
+            format!("mavguide batch: {}", map_path.display()),
+        );
+        view.sensor_range_m = template.sensor.range_m;
+        view.trajectories = flown
+            .iter()
+            .map(|(i, f)| mavguide_report::RunTrajectory {
+                run: *i,
+                samples: &f.trajectory,
+            })
+            .collect();
+        write_file(path, mavguide_report::batch_report(world, &view).as_bytes())?;
+    }
+    let reports: Vec<BatchReport> = results.iter().map(BatchReport::new).collect();
+    if a.json {
+        let v = match &sweep_param {
+            None => serde_json::to_value(&reports[0]).expect("json"),
+            Some(p) => serde_json::json!({
+                "sweep": {
+                    "param": p,
+                    "points": sweep_values.iter().zip(&reports).map(|(v, r)| {
+                        let mut o = serde_json::to_value(r).expect("json");
+                        o["value"] = serde_json::Value::String(v.clone().unwrap_or_default());
+                        o
+                    }).collect::<Vec<_>>(),
+                }
+            }),
+        };
+        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+    } else {
+        print_batch_table(
+            &map_path,
+            area,
+            &plan,
+            &sweep_param,
+            &sweep_values,
+            &results,
+            &reports,
+        );
+    }
+    Ok(())
+}
+
+fn progress_bar(total: u64, quiet: bool) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} runs, {elapsed} elapsed, {eta} left",
+        )
+        .expect("template"),
+    );
+    Some(bar)
+}
+
+fn fmt_m(x: Option<f64>) -> String {
+    x.map_or_else(|| "-".to_owned(), |v| format!("{v:.2}"))
+}
+
+fn print_batch_table(
+    map: &Path,
+    area: Bounds,
+    plan: &mavguide_experiments::Plan,
+    sweep_param: &Option<String>,
+    sweep_values: &[Option<String>],
+    results: &[mavguide_experiments::BatchResult],
+    reports: &[BatchReport],
+) {
+    println!(
+        "batch over {}: area east {:.1}..{:.1} m, north {:.1}..{:.1} m; {} runs planned, {} skipped",
+        map.display(),
+        area.min.east,
+        area.max.east,
+        area.min.north,
+        area.max.north,
+        plan.runs.len(),
+        plan.skipped.len()
+    );
+    for k in &plan.skipped {
+        println!(
+            "  skipped start {} at ({:.1}, {:.1}): {}",
+            k.index, k.start.east, k.start.north, k.reason
+        );
+    }
+    println!();
+    let param = sweep_param.as_deref().unwrap_or("");
+    println!(
+        "{:>12} {:>5} {:>7} {:>8} {:>7} {:>17} {:>10} {:>10} {:>6} {:>7} {:>9}",
+        if param.is_empty() { "" } else { "value" },
+        "runs",
+        "reached",
+        "collided",
+        "timeout",
+        "success (95% CI)",
+        "clear. m",
+        "miss med m",
+        "loops",
+        "missed",
+        "trans/s"
+    );
+    for (v, r) in sweep_values.iter().zip(reports) {
+        println!(
+            "{:>12} {:>5} {:>7} {:>8} {:>7} {:>5.1}% ({:>4.1}-{:>5.1}) {:>10} {:>10} {:>6} {:>7} {:>9.3}",
+            v.as_deref().unwrap_or(""),
+            r.runs,
+            r.reached,
+            r.collided,
+            r.timeout,
+            100.0 * r.success_rate,
+            100.0 * r.success_ci95[0],
+            100.0 * r.success_ci95[1],
+            fmt_m(r.min_clearance_m),
+            fmt_m(r.median_min_target_distance_m),
+            r.loops,
+            r.missed_corners,
+            r.mean_transitions_per_s
+        );
+    }
+    if !param.is_empty() {
+        println!("(sweep over {param})");
+    }
+    for (v, b) in sweep_values.iter().zip(results) {
+        let failures: Vec<_> = b
+            .runs
+            .iter()
+            .filter(|r| r.outcome != mavguide_sim::Outcome::Reached)
+            .collect();
+        if failures.is_empty() {
+            continue;
+        }
+        println!();
+        match v {
+            Some(v) => println!("failures at {param} = {v}:"),
+            None => println!("failures:"),
+        }
+        for r in failures {
+            println!(
+                "  run {:>3}: ({:>7.1}, {:>7.1}) -> ({:>7.1}, {:>7.1})  {:<9} {:<22} after {:.1} s",
+                r.index,
+                r.start.position.east,
+                r.start.position.north,
+                r.target.east,
+                r.target.north,
+                r.outcome.name(),
+                r.class.name(),
+                r.time_s
+            );
+        }
+    }
+}

@@ -1,0 +1,124 @@
+//! The commands behind the parsed command line, one module per command; shared helpers here.
+
+mod analyze;
+mod batch;
+mod check;
+mod gen;
+mod run;
+mod view;
+
+use crate::args::{
+    Cli, Command, GuidanceArg, MapArgs, PictureArgs, ScenarioFlags, SensorModelArg, VehicleArg,
+};
+use crate::Failure;
+use mavguide_io::ScenarioFile;
+use mavguide_maps::{load_map, LoadedMap, MapOptions};
+use std::path::Path;
+
+/// Runs the command.
+pub fn dispatch(cli: Cli) -> Result<(), Failure> {
+    match cli.command {
+        Command::Run(a) => run::run(a),
+        Command::Check(a) => check::check(a),
+        Command::Batch(a) => batch::batch(a),
+        Command::Analyze(a) => analyze::analyze(a),
+        Command::Gen(a) => gen::gen(a),
+        Command::Plot(a) => view::plot(a),
+        Command::Report(a) => view::report(a),
+    }
+}
+
+fn input<E: std::fmt::Display>(e: E) -> Failure {
+    Failure::Input(e.to_string())
+}
+
+fn read_map(path: &Path, args: &MapArgs) -> Result<LoadedMap, Failure> {
+    if let Some(m) = args.max_segment {
+        if !(m.is_finite() && m > 0.0) {
+            return Err(Failure::Input(format!(
+                "--max-segment must be a positive number, got {m}"
+            )));
+        }
+    }
+    let opts = MapOptions {
+        origin: args.origin,
+        max_segment_m: args.max_segment,
+    };
+    let map = load_map(path, &opts).map_err(input)?;
+    for w in &map.warnings {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    Ok(map)
+}
+
+/// Flags that override the scenario file's fields, for `run` and `batch`.
+fn apply_flags(file: &mut ScenarioFile, f: &ScenarioFlags) {
+    if let Some(v) = f.vehicle {
+        file.vehicle.model = Some(
+            match v {
+                VehicleArg::Kinematic => "kinematic",
+                VehicleArg::Mav6dof => "mav6dof",
+            }
+            .into(),
+        );
+    }
+    if let Some(g) = f.guidance {
+        file.guidance.mode = Some(
+            match g {
+                GuidanceArg::Thesis => "thesis",
+                GuidanceArg::Enhanced => "enhanced",
+            }
+            .into(),
+        );
+    }
+    if let Some(r) = f.range {
+        file.sensor.range_m = Some(r);
+    }
+    if let Some(m) = f.sensor_model {
+        file.sensor.model = Some(
+            match m {
+                SensorModelArg::Thesis => "thesis",
+                SensorModelArg::Exact => "exact",
+            }
+            .into(),
+        );
+    }
+    if let Some(t) = f.max_time {
+        file.sim.max_time_s = Some(t);
+    }
+}
+
+/// Renders a picture in the format `path`'s extension names and writes it.
+fn write_picture(
+    path: &Path,
+    picture: &PictureArgs,
+    draw: impl FnOnce(
+        &mavguide_plot::PlotOptions,
+        mavguide_plot::Format,
+    ) -> Result<Vec<u8>, mavguide_plot::PlotError>,
+) -> Result<(), Failure> {
+    let format = mavguide_plot::Format::from_path(path).ok_or_else(|| {
+        Failure::Input(format!(
+            "{}: the picture must be .svg or .png",
+            path.display()
+        ))
+    })?;
+    let mut opts = mavguide_plot::PlotOptions::default();
+    if let Some(size) = picture.size {
+        opts.size_px = size;
+    }
+    opts.zoom = picture.zoom;
+    opts.show_endpoints = picture.endpoints;
+    opts.title = picture.title.clone();
+    let bytes =
+        draw(&opts, format).map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?;
+    std::fs::write(path, bytes).map_err(|e| Failure::Other(format!("{}: {e}", path.display())))
+}
+
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    std::fs::write(path, bytes).map_err(|e| Failure::Other(format!("{}: {e}", path.display())))
+}
+
+fn print_json(v: &impl serde::Serialize) {
+    println!("{}", serde_json::to_string_pretty(v).expect("json"));
+}
