@@ -123,10 +123,7 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
 }
 
 /// The step response as a time series, through the plotting crate's flight view.
-fn write_step_plot(
-    path: &Path,
-    r: &mavguide_mav6dof::StepReport,
-) -> Result<(), Failure> {
+fn write_step_plot(path: &Path, r: &mavguide_mav6dof::StepReport) -> Result<(), Failure> {
     use mavguide_core::{Heading, State, Vec2, YawRate};
     let mut heading = 0.0;
     let mut last_t = 0.0;
