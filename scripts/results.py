@@ -90,13 +90,13 @@ def main():
     w("")
     w("Closest approach and worst miss are over the runs that reached, as the thesis quotes them.")
     w("")
-    w("| map | aircraft | reached | 95 % CI | collided | timeout | closest approach m | worst miss m | loops | missed corners | transitions/s |")
-    w("|---|---|---|---|---|---|---|---|---|---|---|")
+    w("| map | aircraft | reached | 95 % CI | collided | timeout | closest approach m | worst miss m | loops | dead ends | missed corners | transitions/s |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|")
     failures = []
     for name, (path, _) in cities.items():
         t = thesis[name]
         w(f"| {name} | thesis (6-DOF) | {t['reached']} | | {t['collided']} | {t['timeout']} | "
-          f"{t['clearance']} | {t['miss']} | | | |")
+          f"{t['clearance']} | {t['miss']} | | | | |")
         # Harvard-like: the thesis's 15 m sensor, and a time limit long enough to cross the city
         # (its opposite targets are up to 2 km away; 150 s at 10 m/s is 1.5 km).
         extra = ["--range", "15", "--max-time", "400"] if name == "harvard-like" else []
@@ -110,7 +110,7 @@ def main():
             w(f"| {name} | mavguide {vehicle} | {r['reached']}/{r['runs']} | "
               f"{100*ci[0]:.0f}-{100*ci[1]:.0f} % | {r['collided']} | {r['timeout']} | "
               f"{fmt(r['min_clearance_reached_m'])} | {fmt(r['max_miss_reached_m'])} | {r['loops']} | "
-              f"{r['missed_corners']} | {r['mean_transitions_per_s']:.2f} |")
+              f"{r['dead_ends']} | {r['missed_corners']} | {r['mean_transitions_per_s']:.2f} |")
             for f in r["failures"]:
                 failures.append((name, vehicle, f))
             if r["skipped"]:
@@ -133,9 +133,10 @@ def main():
     w("")
     w("## Reading")
     w("")
-    w("- **Environment 1 reproduces the thesis**: 62/64 with the 6-DOF aircraft, two collisions, and")
-    w("  one of them of the thesis's own kind (a collision while heading away from the target,")
-    w("  Figure 5.2.2). The kinematic aircraft, with its fixed 40 ms yaw lag, loses one more run.")
+    w("- **Environment 1 reproduces the thesis's count**: 62/64 with the 6-DOF aircraft and two")
+    w("  collisions, as the thesis; here they are dead ends in the U-shaped buildings rather than the")
+    w("  thesis's skewed-shadow collisions (its environment 1 had no such pocket). The kinematic")
+    w("  aircraft, with its fixed 40 ms yaw lag, loses one more run.")
     w("- **Environment 2 is harder than the thesis's**: the generated map has four U-shaped")
     w("  buildings open to a street where the thesis had one three-sided courtyard, so the loop")
     w("  failure of Figure 5.2.1 appears more often (9-10 runs instead of 5), and short U's whose")
@@ -158,9 +159,11 @@ def main():
     w("")
     w("Classes are assigned automatically (`crates/mavguide-experiments/src/classify.rs`):")
     w("`loop` is a timeout whose path comes back to the same place with the same heading at least")
-    w("10 s later (Figure 5.2.1, courtyards); `collision_heading_away` a collision while heading more")
-    w("than 90 deg off the target (Figure 5.2.2, skewed obstacle shadows: the thesis's environment-1")
-    w("failures); `collision` any other collision (the aircraft's variable reaction time, or an")
+    w("10 s later (Figure 5.2.1, courtyards); `dead_end` a collision inside the convex hull of the")
+    w("building hit, i.e. in a courtyard or alley enclosed on three sides and too narrow to turn in")
+    w("(section 5.2's dead ends); `collision_heading_away` a collision after flying mostly more than")
+    w("90 deg off the target over the last 5 s (Figure 5.2.2, skewed obstacle shadows: the thesis's")
+    w("environment-1 failures); `collision` any other collision (the aircraft's variable reaction time, or an")
     w("obstacle popping up in MAX_TURN or HEAD_TO_CORNER, which never look along the direct path);")
     w("`timeout` a timeout that is not a loop. Missed outside corners (Figure 5.2.3) are counted as")
     w("events, since the thesis counts them as \"not a failure\".")

@@ -2,6 +2,7 @@
 
 use mavguide_core::{Heading, State, Vec2};
 use mavguide_sim::{FlightResult, Outcome, TransitionRecord};
+use mavguide_world::World;
 
 /// A loop revisits a place at least this long after it was last there.
 pub const LOOP_MIN_INTERVAL_S: f64 = 10.0;
@@ -19,9 +20,13 @@ pub enum FailureClass {
     Loop,
     /// Timed out otherwise.
     Timeout,
-    /// Collided while heading more than 90 deg away from the target (Figure 5.2.2: skewed
-    /// obstacle shadows).
+    /// Collided after flying mostly away from the target over its last seconds (Figure 5.2.2:
+    /// skewed obstacle shadows).
     CollisionHeadingAway,
+    /// Collided inside a pocket of the building it hit, i.e. within the building's convex hull:
+    /// a courtyard or alley enclosed on three sides, too narrow to turn round in (section 5.2:
+    /// "if the alley is too narrow to allow for a U-turn, then the MAV will collide").
+    DeadEnd,
     /// Collided otherwise.
     Collision,
 }
@@ -34,33 +39,74 @@ impl FailureClass {
             FailureClass::Loop => "loop",
             FailureClass::Timeout => "timeout",
             FailureClass::CollisionHeadingAway => "collision_heading_away",
+            FailureClass::DeadEnd => "dead_end",
             FailureClass::Collision => "collision",
         }
     }
 }
 
-/// Classifies a flight; `samples` are `(t, position, heading)` along it (decimated).
-pub fn classify(result: &FlightResult, samples: &[(f64, Vec2, Heading)]) -> FailureClass {
+/// Classifies a flight over `world`; `samples` are `(t, position, heading)` along it (decimated).
+pub fn classify(
+    world: &World,
+    result: &FlightResult,
+    samples: &[(f64, Vec2, Heading)],
+) -> FailureClass {
     match result.outcome {
         Outcome::Reached => FailureClass::Reached,
         Outcome::Timeout if revisits(samples) => FailureClass::Loop,
         Outcome::Timeout => FailureClass::Timeout,
-        Outcome::Collided => {
-            let away = match (result.collision, result.trajectory.last()) {
-                (Some(_), Some(last)) => {
-                    last.heading
-                        .separation(Heading::bearing(last.position, last.target))
-                        > core::f64::consts::FRAC_PI_2
-                }
-                _ => false,
-            };
-            if away {
-                FailureClass::CollisionHeadingAway
-            } else {
-                FailureClass::Collision
-            }
+        Outcome::Collided if in_pocket(world, result) => FailureClass::DeadEnd,
+        Outcome::Collided if heading_away_before_collision(result) => {
+            FailureClass::CollisionHeadingAway
         }
+        Outcome::Collided => FailureClass::Collision,
     }
+}
+
+/// True when the collision point lies inside the convex hull of the building whose wall was hit
+/// (and not inside the building itself, which a collision never is).
+fn in_pocket(world: &World, result: &FlightResult) -> bool {
+    use geo::{ConvexHull, Intersects};
+    let Some(c) = result.collision else {
+        return false;
+    };
+    let feature = world.obstacle_feature(c.obstacle);
+    world
+        .footprints()
+        .filter(|(f, _)| *f == feature)
+        .any(|(_, rings)| {
+            let outer: Vec<geo::Coord> = rings[0]
+                .iter()
+                .map(|p| geo::coord! { x: p.east, y: p.north })
+                .collect();
+            let hull = geo::Polygon::new(geo::LineString::new(outer), vec![]).convex_hull();
+            hull.intersects(&geo::point! { x: c.position.east, y: c.position.north })
+        })
+}
+
+/// How long before a collision the heading is looked at, seconds.
+pub const HEADING_AWAY_WINDOW_S: f64 = 5.0;
+
+/// True when, over the [`HEADING_AWAY_WINDOW_S`] before the collision, the aircraft spent more
+/// than half the time heading more than 90 deg off the bearing to the target (Figure 5.2.2: the
+/// skewed-shadow failure develops while flying away from the target, not in the last turn).
+fn heading_away_before_collision(result: &FlightResult) -> bool {
+    let Some(last) = result.trajectory.last() else {
+        return false;
+    };
+    let window: Vec<_> = result
+        .trajectory
+        .iter()
+        .filter(|s| s.t_s >= last.t_s - HEADING_AWAY_WINDOW_S)
+        .collect();
+    let away = window
+        .iter()
+        .filter(|s| {
+            s.heading.separation(Heading::bearing(s.position, s.target))
+                > core::f64::consts::FRAC_PI_2
+        })
+        .count();
+    2 * away > window.len()
 }
 
 /// True when the path comes back to a place it passed at least [`LOOP_MIN_INTERVAL_S`] earlier,

@@ -11,7 +11,7 @@ mod classify;
 mod plan;
 mod stats;
 
-pub use classify::{FailureClass, LOOP_MIN_INTERVAL_S};
+pub use classify::{FailureClass, HEADING_AWAY_WINDOW_S, LOOP_MIN_INTERVAL_S};
 pub use plan::{perimeter, random_pairs, Plan, PlannedRun, Skipped};
 pub use stats::{median, wilson_interval, Summary};
 
@@ -138,7 +138,7 @@ fn fly_one(
         .collect();
     let transitions = result.transitions.len().saturating_sub(1);
     let missed_corners = classify::missed_corners(&result.transitions, planned.target);
-    let class = classify::classify(&result, &headings);
+    let class = classify::classify(world, &result, &headings);
     Ok(RunRecord {
         index: planned.index,
         start: planned.start,

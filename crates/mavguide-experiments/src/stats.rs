@@ -32,6 +32,8 @@ pub struct Summary {
     pub loops: usize,
     /// Collisions while heading away from the target.
     pub collisions_heading_away: usize,
+    /// Collisions in a dead end (a pocket of the building hit).
+    pub dead_ends: usize,
     /// HEAD_TO_CORNER exits heading away from the target, over all runs.
     pub missed_corners: usize,
     /// Mean state changes per second (chatter).
@@ -106,6 +108,10 @@ impl Summary {
             collisions_heading_away: runs
                 .iter()
                 .filter(|r| r.class == FailureClass::CollisionHeadingAway)
+                .count(),
+            dead_ends: runs
+                .iter()
+                .filter(|r| r.class == FailureClass::DeadEnd)
                 .count(),
             missed_corners: runs.iter().map(|r| r.missed_corners).sum(),
             mean_transitions_per_s: if runs.is_empty() {

@@ -147,3 +147,43 @@ fn batch_results_are_identical_at_any_thread_count() {
         assert!(r.path.len() >= 2);
     }
 }
+
+/// Section 5.2's dead end: into an alley 12 m wide, narrower than a U-turn, and a collision
+/// inside it; and a collision in the open is not a dead end.
+#[test]
+fn a_collision_inside_a_narrow_alley_is_classed_as_a_dead_end() {
+    use mavguide_experiments::{FailureClass, Plan, PlannedRun};
+    let u = MapFeature {
+        index: 0,
+        part: 0,
+        geometry: MapGeometry::Polygon(vec![[
+            (-30.0, 100.0),
+            (30.0, 100.0),
+            (30.0, 160.0),
+            (6.0, 160.0),
+            (6.0, 110.0),
+            (-6.0, 110.0),
+            (-6.0, 160.0),
+            (-30.0, 160.0),
+        ]
+        .iter()
+        .map(|&(e, n)| Vec2::new(e, n))
+        .collect()]),
+    };
+    let world = World::build(vec![u], &BuildOptions::default()).unwrap().0;
+    let plan = Plan {
+        runs: vec![PlannedRun {
+            index: 0,
+            start: Pose {
+                position: Vec2::new(0.0, 200.0),
+                heading: Heading::from_degrees(180.0),
+            },
+            target: Vec2::new(0.0, 50.0),
+        }],
+        skipped: vec![],
+    };
+    let r = run_batch(&world, &template(), &plan, 1, &|| {}).unwrap();
+    assert_eq!(r.runs[0].outcome, Outcome::Collided);
+    assert_eq!(r.runs[0].class, FailureClass::DeadEnd);
+    assert_eq!(Summary::of(&r).dead_ends, 1);
+}

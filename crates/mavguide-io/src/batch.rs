@@ -100,6 +100,8 @@ pub struct BatchReport {
     pub loops: usize,
     /// Collisions while heading away from the target.
     pub collisions_heading_away: usize,
+    /// Collisions in a dead end (a pocket of the building hit).
+    pub dead_ends: usize,
     /// HEAD_TO_CORNER exits heading away from the target.
     pub missed_corners: usize,
     /// Mean state changes per second.
@@ -158,6 +160,7 @@ impl BatchReport {
             max_miss_reached_m: s.max_miss_reached_m,
             loops: s.loops,
             collisions_heading_away: s.collisions_heading_away,
+            dead_ends: s.dead_ends,
             missed_corners: s.missed_corners,
             mean_transitions_per_s: s.mean_transitions_per_s,
             failures: batch
