@@ -29,6 +29,37 @@ pub enum Command {
     Plot(PlotArgs),
     /// Write an interactive HTML report of a flight (from `run --trajectory FILE.csv`).
     Report(ReportArgs),
+    /// Convert maps from other formats.
+    Import(ImportArgs),
+}
+
+/// `mavguide import`.
+#[derive(Debug, Args)]
+pub struct ImportArgs {
+    /// The format.
+    #[command(subcommand)]
+    pub what: ImportWhat,
+}
+
+/// Formats `import` reads.
+#[derive(Debug, Subcommand)]
+pub enum ImportWhat {
+    /// OpenStreetMap (`.osm` XML or `.osm.pbf`): buildings, merged into blocks, to local-frame
+    /// GeoJSON. The data is (c) OpenStreetMap contributors, ODbL: keep the attribution.
+    Osm(OsmArgs),
+}
+
+/// `mavguide import osm`.
+#[derive(Debug, Args)]
+pub struct OsmArgs {
+    /// The OpenStreetMap file.
+    pub input: PathBuf,
+    /// Output GeoJSON (local frame, metres).
+    #[arg(short = 'o', long = "output", value_name = "MAP.geojson")]
+    pub output: PathBuf,
+    /// Map reading (`--bbox`, `--merge-gap`, `--origin`, `--max-segment`).
+    #[command(flatten)]
+    pub map_args: MapArgs,
 }
 
 /// `mavguide report`.
@@ -218,6 +249,12 @@ pub struct MapArgs {
     /// Split walls longer than M metres into equal sensor-sized segments.
     #[arg(long, value_name = "M")]
     pub max_segment: Option<f64>,
+    /// OpenStreetMap maps: keep the buildings in this box, W,S,E,N in degrees (lon, lat).
+    #[arg(long, value_name = "W,S,E,N", value_parser = parse_area, allow_hyphen_values = true)]
+    pub bbox: Option<(f64, f64, f64, f64)>,
+    /// OpenStreetMap maps: merge buildings closer than M metres into blocks (default 0.5).
+    #[arg(long, value_name = "M")]
+    pub merge_gap: Option<f64>,
 }
 
 /// `mavguide run`.

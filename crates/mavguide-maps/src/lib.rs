@@ -36,6 +36,12 @@ pub struct MapOptions {
     pub origin: Option<(f64, f64)>,
     /// Split walls longer than this, metres (see [`BuildOptions::max_segment_m`]).
     pub max_segment_m: Option<f64>,
+    /// OpenStreetMap files: keep only the buildings in this box, `(west, south, east, north)`
+    /// in degrees of longitude and latitude, clipped to it.
+    pub bbox: Option<(f64, f64, f64, f64)>,
+    /// OpenStreetMap files: merge footprints closer than this, metres (`None`: 0.5 m). No aircraft
+    /// flies between touching walls, and terraces and perimeter blocks are mapped house by house.
+    pub merge_gap_m: Option<f64>,
 }
 
 /// The frame the map's coordinates were given in.
@@ -144,13 +150,11 @@ pub fn load_map(path: &Path, opts: &MapOptions) -> Result<LoadedMap, MapFileErro
                 },
             })
         }
-        Some("osm") | Some("pbf") => Err(MapFileError::Unsupported {
-            path: path.to_path_buf(),
-            message: "OpenStreetMap import is not implemented yet".to_string(),
-        }),
+        Some("osm") | Some("pbf") => load_osm(path, opts).map(|(map, _)| map),
         _ => Err(MapFileError::Unsupported {
             path: path.to_path_buf(),
-            message: "unrecognised map file type (expected .geojson or .json)".to_string(),
+            message: "unrecognised map file type (expected .geojson, .json, .osm or .osm.pbf)"
+                .to_string(),
         }),
     }
 }
@@ -400,4 +404,91 @@ fn declared_area(
         })),
         _ => Err(bad()),
     }
+}
+
+/// Reads an OpenStreetMap file (`.osm` XML or `.osm.pbf`): its buildings, merged into blocks,
+/// projected onto the local tangent plane about `opts.origin` or the centre of the bbox (or of the
+/// buildings). Also returns the import's own report (counts, unreachable courtyards, the OSM
+/// ways and relations behind each block). Warnings name what was skipped and why.
+pub fn load_osm(
+    path: &Path,
+    opts: &MapOptions,
+) -> Result<(LoadedMap, mavguide_osm::ImportReport), MapFileError> {
+    let osm_opts = mavguide_osm::OsmOptions {
+        bbox: opts.bbox,
+        merge_gap_m: opts.merge_gap_m.unwrap_or(0.5),
+        origin: opts.origin,
+    };
+    let city =
+        mavguide_osm::read_osm(path, &osm_opts, &projection::geodetic_to_local).map_err(|e| {
+            MapFileError::Parse {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            }
+        })?;
+    let mut warnings: Vec<Warning> = city
+        .report
+        .skipped
+        .iter()
+        .map(|m| Warning {
+            feature: None,
+            message: format!("skipped {m}"),
+        })
+        .collect();
+    for (feature, area) in &city.report.unreachable_courtyards {
+        warnings.push(Warning {
+            feature: Some(*feature),
+            message: format!(
+                "has an enclosed courtyard of {area:.0} m2 that no flight from outside can reach"
+            ),
+        });
+    }
+    let (world, build_warnings) = World::build(
+        city.features,
+        &BuildOptions {
+            max_segment_m: opts.max_segment_m,
+        },
+    )
+    .map_err(|error| MapFileError::Invalid {
+        path: path.to_path_buf(),
+        error,
+    })?;
+    warnings.extend(build_warnings);
+    let area = opts.bbox.map(|(w, s, e, n)| {
+        let corners = [(s, w), (s, e), (n, w), (n, e)].map(|(lat, lon)| {
+            projection::geodetic_to_local(lat, lon, city.origin.0, city.origin.1)
+        });
+        mavguide_world::Bounds {
+            min: Vec2::new(
+                corners.iter().map(|c| c.east).fold(f64::INFINITY, f64::min),
+                corners
+                    .iter()
+                    .map(|c| c.north)
+                    .fold(f64::INFINITY, f64::min),
+            ),
+            max: Vec2::new(
+                corners
+                    .iter()
+                    .map(|c| c.east)
+                    .fold(f64::NEG_INFINITY, f64::max),
+                corners
+                    .iter()
+                    .map(|c| c.north)
+                    .fold(f64::NEG_INFINITY, f64::max),
+            ),
+        }
+    });
+    Ok((
+        LoadedMap {
+            world,
+            warnings,
+            frame: Frame::Wgs84 {
+                origin_lat_deg: city.origin.0,
+                origin_lon_deg: city.origin.1,
+            },
+            skipped_geometries: 0,
+            area,
+        },
+        city.report,
+    ))
 }

@@ -60,6 +60,7 @@ fn max_segment_is_passed_on() {
         &MapOptions {
             origin: None,
             max_segment_m: Some(5.0),
+            ..Default::default()
         },
     )
     .unwrap();
@@ -98,6 +99,7 @@ fn wgs84_file_is_projected_about_its_centre_or_the_origin() {
         &MapOptions {
             origin: Some((42.369, -71.101)),
             max_segment_m: None,
+            ..Default::default()
         },
     )
     .unwrap();
@@ -184,14 +186,13 @@ fn only_points_is_an_empty_map() {
 }
 
 #[test]
-fn osm_and_unknown_extensions_are_unsupported() {
-    let e = load_map(&PathBuf::from("city.osm.pbf"), &MapOptions::default()).unwrap_err();
-    assert!(matches!(e, MapFileError::Unsupported { .. }));
-    assert!(e
-        .to_string()
-        .contains("OpenStreetMap import is not implemented yet"));
-    let e = load_map(&PathBuf::from("city.osm"), &MapOptions::default()).unwrap_err();
-    assert!(matches!(e, MapFileError::Unsupported { .. }));
+fn missing_osm_files_and_unknown_extensions_are_errors() {
+    let e = load_map(
+        &PathBuf::from("/nonexistent/city.osm.pbf"),
+        &MapOptions::default(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("/nonexistent/city.osm.pbf"), "{e}");
     let e = load_map(&PathBuf::from("city.shp"), &MapOptions::default()).unwrap_err();
     assert!(matches!(e, MapFileError::Unsupported { .. }));
     let e = load_map(

@@ -4,6 +4,7 @@ mod analyze;
 mod batch;
 mod check;
 mod gen;
+mod import;
 mod run;
 mod view;
 
@@ -25,11 +26,29 @@ pub fn dispatch(cli: Cli) -> Result<(), Failure> {
         Command::Gen(a) => gen::gen(a),
         Command::Plot(a) => view::plot(a),
         Command::Report(a) => view::report(a),
+        Command::Import(a) => import::import(a),
     }
 }
 
 fn input<E: std::fmt::Display>(e: E) -> Failure {
     Failure::Input(e.to_string())
+}
+
+/// The map-reading flags as the maps crate takes them, checked.
+pub(super) fn map_options(args: &MapArgs) -> Result<MapOptions, Failure> {
+    if let Some(g) = args.merge_gap {
+        if !(g.is_finite() && g >= 0.0) {
+            return Err(Failure::Input(format!(
+                "--merge-gap must be >= 0 metres, got {g}"
+            )));
+        }
+    }
+    Ok(MapOptions {
+        origin: args.origin,
+        max_segment_m: args.max_segment,
+        bbox: args.bbox,
+        merge_gap_m: args.merge_gap,
+    })
 }
 
 fn read_map(path: &Path, args: &MapArgs) -> Result<LoadedMap, Failure> {
@@ -40,10 +59,7 @@ fn read_map(path: &Path, args: &MapArgs) -> Result<LoadedMap, Failure> {
             )));
         }
     }
-    let opts = MapOptions {
-        origin: args.origin,
-        max_segment_m: args.max_segment,
-    };
+    let opts = map_options(args)?;
     let map = load_map(path, &opts).map_err(input)?;
     for w in &map.warnings {
         eprintln!("warning: {}: {w}", path.display());

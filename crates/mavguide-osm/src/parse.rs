@@ -1,0 +1,393 @@
+//! Reading the raw OSM elements that matter for buildings from `.osm.pbf` and `.osm` XML.
+//!
+//! Only what building assembly needs is kept: every node's position, every way's node list with
+//! whether it is tagged `building=*` (any value but `no`), and every multipolygon relation's way
+//! members with their roles. The whole file is held in memory (meant for city-sized extracts).
+
+use std::collections::HashMap;
+use std::fs::File;
+use std::io::{BufReader, Read};
+use std::path::Path;
+
+use quick_xml::events::{BytesStart, Event};
+
+use crate::OsmError;
+
+/// A way as read: its node refs and whether it carries a building tag.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RawWay {
+    pub refs: Vec<i64>,
+    pub building: bool,
+}
+
+/// A member of a multipolygon relation that is a way.
+#[derive(Clone, Debug)]
+pub(crate) struct RawMember {
+    pub way: i64,
+    /// `true` for role `inner`; `outer` and an empty role are outer.
+    pub inner: bool,
+}
+
+/// A relation tagged `type=multipolygon`.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RawRelation {
+    pub id: i64,
+    pub building: bool,
+    pub members: Vec<RawMember>,
+    /// Way members with roles other than outer/inner/empty, and non-way members: ignored.
+    pub ignored_members: usize,
+}
+
+/// Everything read from a file.
+#[derive(Debug, Default)]
+pub(crate) struct RawOsm {
+    /// Node id -> (lat, lon), degrees.
+    pub nodes: HashMap<i64, (f64, f64)>,
+    pub ways: HashMap<i64, RawWay>,
+    /// Way ids in file order (so that results do not depend on hash order).
+    pub way_order: Vec<i64>,
+    pub multipolygons: Vec<RawRelation>,
+    pub relations_read: usize,
+}
+
+fn is_building(key: &str, value: &str) -> bool {
+    key == "building" && value != "no"
+}
+
+/// Reads `path`, telling XML (first non-blank byte `<`) from PBF by content, not by name.
+pub(crate) fn read_file(path: &Path) -> Result<RawOsm, OsmError> {
+    let io_err = |source| OsmError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut head = [0u8; 64];
+    let n = {
+        let mut f = File::open(path).map_err(io_err)?;
+        let mut n = 0;
+        loop {
+            let k = f.read(&mut head[n..]).map_err(io_err)?;
+            if k == 0 {
+                break;
+            }
+            n += k;
+            if n == head.len() {
+                break;
+            }
+        }
+        n
+    };
+    if n == 0 {
+        return Err(OsmError::Empty {
+            path: path.to_path_buf(),
+            message: "the file is empty".into(),
+        });
+    }
+    let first = head[..n]
+        .iter()
+        .copied()
+        .find(|b| !b.is_ascii_whitespace() && !matches!(b, 0xEF | 0xBB | 0xBF));
+    if first == Some(b'<') {
+        read_xml(path)
+    } else {
+        read_pbf(path)
+    }
+}
+
+fn corrupt(path: &Path, message: impl Into<String>) -> OsmError {
+    OsmError::Corrupt {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// Reads an `.osm.pbf` file with `osmpbf`. Decoding runs under `catch_unwind`: `osmpbf` is not
+/// panic-free on corrupt input (e.g. an out-of-range member type), and a bad file must be an
+/// error, not a crash.
+fn read_pbf(path: &Path) -> Result<RawOsm, OsmError> {
+    let file = File::open(path).map_err(|source| OsmError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let reader = osmpbf::ElementReader::new(BufReader::new(file));
+    let mut raw = RawOsm::default();
+    let mut role_error: Option<String> = None;
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        reader.for_each(|element| pbf_element(element, &mut raw, &mut role_error))
+    }));
+    match result {
+        Ok(Ok(())) => {}
+        Ok(Err(e)) => return Err(corrupt(path, format!("not a readable OSM PBF file: {e}"))),
+        Err(_) => {
+            return Err(corrupt(
+                path,
+                "not a readable OSM PBF file: the decoder failed on malformed data",
+            ))
+        }
+    }
+    if let Some(e) = role_error {
+        return Err(corrupt(path, e));
+    }
+    Ok(raw)
+}
+
+fn pbf_element(element: osmpbf::Element<'_>, raw: &mut RawOsm, role_error: &mut Option<String>) {
+    use osmpbf::{Element, RelMemberType};
+    match element {
+        Element::Node(n) => {
+            raw.nodes.insert(n.id(), (n.lat(), n.lon()));
+        }
+        Element::DenseNode(n) => {
+            raw.nodes.insert(n.id(), (n.lat(), n.lon()));
+        }
+        Element::Way(w) => {
+            let building = w.tags().any(|(k, v)| is_building(k, v));
+            // Files written with "locations on ways" carry node positions in the way.
+            for (r, loc) in w.refs().zip(w.node_locations()) {
+                if loc.lat() != 0.0 || loc.lon() != 0.0 {
+                    raw.nodes.entry(r).or_insert((loc.lat(), loc.lon()));
+                }
+            }
+            let id = w.id();
+            raw.way_order.push(id);
+            raw.ways.insert(
+                id,
+                RawWay {
+                    refs: w.refs().collect(),
+                    building,
+                },
+            );
+        }
+        Element::Relation(r) => {
+            raw.relations_read += 1;
+            let mut multipolygon = false;
+            let mut building = false;
+            for (k, v) in r.tags() {
+                multipolygon |= k == "type" && v == "multipolygon";
+                building |= is_building(k, v);
+            }
+            if !multipolygon {
+                return;
+            }
+            let mut rel = RawRelation {
+                id: r.id(),
+                building,
+                ..RawRelation::default()
+            };
+            for m in r.members() {
+                let role = match m.role() {
+                    Ok(role) => role,
+                    Err(e) => {
+                        role_error.get_or_insert(format!(
+                            "relation {}: unreadable member role: {e}",
+                            r.id()
+                        ));
+                        continue;
+                    }
+                };
+                push_member(
+                    &mut rel,
+                    m.member_type == RelMemberType::Way,
+                    m.member_id,
+                    role,
+                );
+            }
+            raw.multipolygons.push(rel);
+        }
+    }
+}
+
+fn push_member(rel: &mut RawRelation, is_way: bool, id: i64, role: &str) {
+    match (is_way, role) {
+        (true, "outer" | "") => rel.members.push(RawMember {
+            way: id,
+            inner: false,
+        }),
+        (true, "inner") => rel.members.push(RawMember {
+            way: id,
+            inner: true,
+        }),
+        _ => rel.ignored_members += 1,
+    }
+}
+
+/// The element being read in the XML file (tags and refs go to it).
+enum Open {
+    None,
+    Node,
+    Way(i64, RawWay),
+    Relation(RawRelation, bool),
+    /// A deleted or invisible element (JOSM `action="delete"`, `visible="false"`): skipped.
+    Skipped,
+}
+
+/// Reads an `.osm` XML file with `quick-xml`. The file must be well-formed and end with the
+/// closing `</osm>` tag, so that a truncated file is an error rather than a partial city.
+fn read_xml(path: &Path) -> Result<RawOsm, OsmError> {
+    let mut reader = quick_xml::Reader::from_file(path).map_err(|e| match e {
+        quick_xml::Error::Io(io) => OsmError::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(io.kind(), io.to_string()),
+        },
+        other => corrupt(path, other.to_string()),
+    })?;
+    reader.config_mut().trim_text(true);
+    let mut raw = RawOsm::default();
+    let mut buf = Vec::new();
+    let mut open = Open::None;
+    let mut depth = 0usize;
+    let mut saw_osm = false;
+    let mut closed_osm = false;
+    loop {
+        let pos = reader.buffer_position();
+        let ev = reader
+            .read_event_into(&mut buf)
+            .map_err(|e| corrupt(path, format!("malformed XML near byte {pos}: {e}")))?;
+        let at = |m: String| corrupt(path, format!("near byte {pos}: {m}"));
+        match ev {
+            Event::Start(e) => {
+                depth += 1;
+                if depth == 1 {
+                    if e.name().as_ref() != "osm" {
+                        return Err(at("the root element is not <osm>".into()));
+                    }
+                    saw_osm = true;
+                } else {
+                    xml_open(&e, &mut open, &mut raw, depth).map_err(at)?;
+                }
+            }
+            Event::Empty(e) => {
+                if depth == 0 {
+                    return Err(at("the root element is not <osm>".into()));
+                }
+                xml_open(&e, &mut open, &mut raw, depth + 1).map_err(at)?;
+                if depth == 1 {
+                    xml_close(&mut open, &mut raw);
+                }
+            }
+            Event::End(_) => {
+                if depth == 2 {
+                    xml_close(&mut open, &mut raw);
+                }
+                if depth == 1 {
+                    closed_osm = true;
+                }
+                depth = depth.saturating_sub(1);
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+        buf.clear();
+    }
+    if !saw_osm {
+        return Err(corrupt(path, "not an OSM XML file: no <osm> element"));
+    }
+    if !closed_osm {
+        return Err(corrupt(
+            path,
+            "the file ends before the closing </osm> tag (truncated?)",
+        ));
+    }
+    Ok(raw)
+}
+
+fn attr(e: &BytesStart<'_>, name: &str) -> Result<Option<String>, String> {
+    for a in e.attributes() {
+        let a = a.map_err(|err| format!("bad attribute: {err}"))?;
+        if a.key.as_ref() == name {
+            let v = a
+                .normalized_value(quick_xml::XmlVersion::Implicit1_0)
+                .map_err(|err| format!("bad attribute value: {err}"))?;
+            return Ok(Some(v.into_owned()));
+        }
+    }
+    Ok(None)
+}
+
+fn num<T: std::str::FromStr>(e: &BytesStart<'_>, name: &str) -> Result<T, String> {
+    let el = e.name().as_ref().to_string();
+    let v = attr(e, name)?.ok_or_else(|| format!("<{el}> without {name}"))?;
+    v.trim()
+        .parse()
+        .map_err(|_| format!("<{el}> with a bad {name} \"{v}\""))
+}
+
+fn deleted(e: &BytesStart<'_>) -> Result<bool, String> {
+    Ok(attr(e, "action")?.as_deref() == Some("delete")
+        || attr(e, "visible")?.as_deref() == Some("false"))
+}
+
+/// An element opening at `depth` (2 = child of `<osm>`, 3 = a way's `<nd>`, ...).
+fn xml_open(
+    e: &BytesStart<'_>,
+    open: &mut Open,
+    raw: &mut RawOsm,
+    depth: usize,
+) -> Result<(), String> {
+    let name = e.name();
+    if depth == 2 {
+        *open = match name.as_ref() {
+            "node" | "way" | "relation" if deleted(e)? => Open::Skipped,
+            "node" => {
+                let id: i64 = num(e, "id")?;
+                let lat: f64 = num(e, "lat")?;
+                let lon: f64 = num(e, "lon")?;
+                if !(lat.is_finite() && lon.is_finite() && lat.abs() <= 90.0 && lon.abs() <= 180.0)
+                {
+                    return Err(format!(
+                        "node {id} with an impossible position {lat}, {lon}"
+                    ));
+                }
+                raw.nodes.insert(id, (lat, lon));
+                Open::Node
+            }
+            "way" => Open::Way(num(e, "id")?, RawWay::default()),
+            "relation" => {
+                raw.relations_read += 1;
+                Open::Relation(
+                    RawRelation {
+                        id: num(e, "id")?,
+                        ..RawRelation::default()
+                    },
+                    false,
+                )
+            }
+            _ => Open::None,
+        };
+        return Ok(());
+    }
+    if depth != 3 {
+        return Ok(());
+    }
+    match (open, name.as_ref()) {
+        (Open::Way(_, w), "nd") => w.refs.push(num(e, "ref")?),
+        (Open::Way(_, w), "tag") => {
+            let (k, v) = (attr(e, "k")?, attr(e, "v")?);
+            w.building |= is_building(k.as_deref().unwrap_or(""), v.as_deref().unwrap_or(""));
+        }
+        (Open::Relation(rel, mp), "tag") => {
+            let (k, v) = (attr(e, "k")?, attr(e, "v")?);
+            let (k, v) = (k.as_deref().unwrap_or(""), v.as_deref().unwrap_or(""));
+            rel.building |= is_building(k, v);
+            *mp |= k == "type" && v == "multipolygon";
+        }
+        (Open::Relation(rel, _), "member") => {
+            let kind = attr(e, "type")?.unwrap_or_default();
+            let id: i64 = num(e, "ref")?;
+            let role = attr(e, "role")?.unwrap_or_default();
+            push_member(rel, kind == "way", id, &role);
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+fn xml_close(open: &mut Open, raw: &mut RawOsm) {
+    match std::mem::replace(open, Open::None) {
+        Open::Way(id, w) => {
+            raw.way_order.push(id);
+            raw.ways.insert(id, w);
+        }
+        Open::Relation(rel, true) => raw.multipolygons.push(rel),
+        _ => {}
+    }
+}
