@@ -26,6 +26,9 @@ use mavguide_sensors::{RangeSensors, SensorConfig};
 use mavguide_vehicle::{Kinematic, KinematicParams, Pose, Telemetry, Vehicle};
 use mavguide_world::World;
 
+/// Below this closest approach, a step looks for nearer walls with a bounded R-tree query.
+const CLEARANCE_QUERY_MAX_M: f64 = 50.0;
+
 /// Which guidance flies the aircraft.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Guidance {
@@ -375,7 +378,14 @@ pub fn fly_vehicle(world: &World, scenario: &Scenario, vehicle: &mut dyn Vehicle
         t = step as f64 * cfg.dt_s;
         let p1 = vehicle.pose().position;
         path_length += pose.position.distance(p1);
-        if let Some((_, d)) = world.nearest_wall(p1) {
+        // Closest approach so far: only walls nearer than it can lower it, so a bounded query
+        // (no allocation) suffices once it is small; far from everything, the nearest wall.
+        let nearer = if min_clearance <= CLEARANCE_QUERY_MAX_M {
+            world.closest_wall_to_segment(p1, p1, min_clearance)
+        } else {
+            world.nearest_wall(p1)
+        };
+        if let Some((_, d)) = nearer {
             min_clearance = min_clearance.min(d);
         }
         if let Some((id, d)) =

@@ -29,21 +29,19 @@ impl WallIndex {
         }
     }
 
-    /// Ids, ascending, of the obstacles whose bounding box meets the square of half-side
-    /// `radius` about `center`.
-    pub(crate) fn candidates(&self, center: Vec2, radius: f64) -> Vec<u32> {
-        if radius.is_nan() || radius < 0.0 || !center.is_finite() {
-            return Vec::new();
-        }
-        let r = Vec2::new(radius, radius);
-        let env = AABB::from_corners(pt(center - r), pt(center + r));
-        let mut ids: Vec<u32> = self
-            .tree
+    /// Ids of the obstacles whose bounding box meets the square of half-side `radius` about
+    /// `center`, in the tree's order (deterministic for a given map). Allocates nothing: the
+    /// sensors call this twice per simulation step.
+    pub(crate) fn candidates(&self, center: Vec2, radius: f64) -> impl Iterator<Item = u32> + '_ {
+        let valid = !(radius.is_nan() || radius < 0.0 || !center.is_finite());
+        let r = if valid { radius } else { 0.0 };
+        let c = if valid { center } else { Vec2::default() };
+        let half = Vec2::new(r, r);
+        let env = AABB::from_corners(pt(c - half), pt(c + half));
+        self.tree
             .locate_in_envelope_intersecting(&env)
+            .filter(move |_| valid)
             .map(|e| e.data)
-            .collect();
-        ids.sort_unstable();
-        ids
     }
 
     /// The nearest obstacle to `p` by exact distance (core's `point_segment_distance`), lowest

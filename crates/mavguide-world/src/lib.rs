@@ -106,7 +106,8 @@ impl World {
 
     /// Every obstacle whose bounding box meets the square of half-side `radius` about `center`
     /// (an R-tree envelope query): a superset of the obstacles within exact distance `radius`.
-    /// Yielded in ascending id order.
+    /// Yielded in the tree's order, the same every time for a given map; allocates nothing.
+    /// Callers that need an order sort, or break ties by id as `closest_on_ray` does.
     pub fn candidates_within(
         &self,
         center: Vec2,
@@ -114,7 +115,6 @@ impl World {
     ) -> impl Iterator<Item = (ObstacleId, Obstacle)> + '_ {
         self.index
             .candidates(center, radius)
-            .into_iter()
             .map(move |i| (ObstacleId(i), self.obstacles[i as usize]))
     }
 

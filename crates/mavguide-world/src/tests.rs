@@ -444,10 +444,13 @@ fn spatial_index_agrees_with_brute_force() {
         }
         let (id, d) = w.nearest_wall(p).unwrap();
         assert_eq!((id.0 as usize, d), best, "at {p:?}");
-        // candidates_within is a sorted superset of the exact-within set.
+        // candidates_within is a superset of the exact-within set, without repeats.
         let r = rng.next() * 60.0;
-        let cands: Vec<u32> = w.candidates_within(p, r).map(|(id, _)| id.0).collect();
-        assert!(cands.windows(2).all(|x| x[0] < x[1]));
+        let mut cands: Vec<u32> = w.candidates_within(p, r).map(|(id, _)| id.0).collect();
+        let n = cands.len();
+        cands.sort_unstable();
+        cands.dedup();
+        assert_eq!(cands.len(), n);
         for (i, o) in obs.iter().enumerate() {
             if point_segment_distance(p, o.a, o.b) <= r {
                 assert!(

@@ -1,0 +1,82 @@
+//! A simulation step allocates nothing (STYLE.md, "caller-owned scratch space on hot paths"):
+//! a flight twice as long, with the same transitions, makes exactly as many allocations.
+
+use mavguide_core::{Heading, ThesisParams, Vec2};
+use mavguide_sensors::SensorConfig;
+use mavguide_sim::{fly, Guidance, Scenario, SimConfig, TargetTrack, VehicleModel};
+use mavguide_vehicle::{KinematicParams, Pose};
+use mavguide_world::{BuildOptions, MapFeature, MapGeometry, World};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_of(max_time_s: f64, world: &World) -> usize {
+    // Flying north along a street between two long buildings, 15 m from each: the sensors
+    // query the index every step, nothing is ever in the way, the target is never reached.
+    let scenario = Scenario {
+        start: Pose {
+            position: Vec2::new(0.0, 0.0),
+            heading: Heading::NORTH,
+        },
+        target: TargetTrack::Fixed(Vec2::new(0.0, 5000.0)),
+        sensor: SensorConfig::default(),
+        guidance: Guidance::Thesis(ThesisParams::default()),
+        vehicle: VehicleModel::Kinematic(KinematicParams::default()),
+        sim: SimConfig {
+            max_time_s,
+            ..SimConfig::default()
+        },
+    };
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let result = fly(world, &scenario).unwrap();
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    assert_eq!(result.transitions.len(), 1, "STRAIGHT all the way");
+    after - before
+}
+
+#[test]
+fn steps_do_not_allocate() {
+    let wall = |e: f64| MapFeature {
+        index: 0,
+        part: 0,
+        geometry: MapGeometry::Polygon(vec![vec![
+            Vec2::new(e, -100.0),
+            Vec2::new(e + 10.0, -100.0),
+            Vec2::new(e + 10.0, 1000.0),
+            Vec2::new(e, 1000.0),
+        ]]),
+    };
+    let mut west = wall(-25.0);
+    west.index = 1;
+    let world = World::build(
+        vec![wall(15.0), west],
+        &BuildOptions {
+            max_segment_m: Some(10.0),
+        },
+    )
+    .unwrap()
+    .0;
+    let short = allocations_of(10.0, &world);
+    let long = allocations_of(20.0, &world);
+    assert_eq!(
+        short,
+        long,
+        "1000 more steps made {} more allocations",
+        long as i64 - short as i64
+    );
+}
