@@ -19,7 +19,8 @@ pub use target::TargetTrack;
 
 use mavguide_core::geometry::point_segment_distance;
 use mavguide_core::{
-    Automaton, GuidanceInput, Heading, ObstacleId, SensorModel, State, ThesisParams, Vec2, YawRate,
+    Automaton, GuidanceInput, GuidanceOutput, Heading, ObstacleId, SensorModel, State,
+    ThesisParams, Vec2, YawRate,
 };
 use mavguide_mav6dof::{Mav6Dof, MavParams};
 use mavguide_sensors::{RangeSensors, SensorConfig};
@@ -318,6 +319,22 @@ pub fn fly(world: &World, scenario: &Scenario) -> Result<FlightResult, ScenarioE
     Ok(fly_vehicle(world, scenario, vehicle.as_mut()))
 }
 
+/// One row of the trajectory: the vehicle as it is now, the guidance's last output.
+fn sample(t_s: f64, vehicle: &dyn Vehicle, out: &GuidanceOutput, target: Vec2) -> Sample {
+    let pose = vehicle.pose();
+    Sample {
+        t_s,
+        position: pose.position,
+        heading: pose.heading,
+        yaw_rate_cmd: out.yaw_rate_cmd,
+        yaw_rate: vehicle.yaw_rate(),
+        state: out.state,
+        processing: out.processing,
+        target,
+        telemetry: vehicle.telemetry(),
+    }
+}
+
 /// Flies an already validated `scenario` with the given vehicle.
 pub fn fly_vehicle(world: &World, scenario: &Scenario, vehicle: &mut dyn Vehicle) -> FlightResult {
     let cfg = scenario.sim;
@@ -358,17 +375,7 @@ pub fn fly_vehicle(world: &World, scenario: &Scenario, vehicle: &mut dyn Vehicle
             });
         }
         if cfg.record_trajectory {
-            trajectory.push(Sample {
-                t_s: t,
-                position: pose.position,
-                heading: pose.heading,
-                yaw_rate_cmd: out.yaw_rate_cmd,
-                yaw_rate: vehicle.yaw_rate(),
-                state: out.state,
-                processing: out.processing,
-                target,
-                telemetry: vehicle.telemetry(),
-            });
+            trajectory.push(sample(t, &*vehicle, &out, target));
         }
         if step >= max_steps {
             break;
@@ -409,18 +416,8 @@ pub fn fly_vehicle(world: &World, scenario: &Scenario, vehicle: &mut dyn Vehicle
         }
         if outcome != Outcome::Timeout {
             if cfg.record_trajectory {
-                let pose = vehicle.pose();
-                trajectory.push(Sample {
-                    t_s: t,
-                    position: pose.position,
-                    heading: pose.heading,
-                    yaw_rate_cmd: out.yaw_rate_cmd,
-                    yaw_rate: vehicle.yaw_rate(),
-                    state: out.state,
-                    processing: out.processing,
-                    target: target_now,
-                    telemetry: vehicle.telemetry(),
-                });
+                // The end point, with the last step's command and state.
+                trajectory.push(sample(t, &*vehicle, &out, target_now));
             }
             break;
         }
