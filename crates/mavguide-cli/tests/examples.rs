@@ -119,6 +119,19 @@ fn trajectory_csv_has_the_design_columns_and_one_row_per_step() {
     assert_eq!(rows[0][6], "STRAIGHT");
     let states: std::collections::BTreeSet<&str> = rows.iter().map(|r| r[6]).collect();
     assert!(states.contains("HEAD_TO_CORNER"));
+    // The commanded heading: empty in STRAIGHT, the aimpoint's bearing in HEAD_TO_CORNER.
+    let cmd = header
+        .split(',')
+        .position(|c| c == "heading_cmd_deg")
+        .unwrap();
+    assert!(rows
+        .iter()
+        .filter(|r| r[6] == "STRAIGHT")
+        .all(|r| r[cmd].is_empty()));
+    assert!(rows
+        .iter()
+        .filter(|r| r[6] == "HEAD_TO_CORNER")
+        .all(|r| r[cmd].parse::<f64>().is_ok()));
     // The heading column is degrees: the flight turns right to 60 deg along wall A.
     let max_heading = rows
         .iter()

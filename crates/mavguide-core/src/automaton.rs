@@ -103,6 +103,11 @@ pub struct GuidanceOutput {
     pub transition: Option<Transition>,
     /// The obstacle the active state is processing, if any (for displays and logs).
     pub processing: Option<ObstacleId>,
+    /// The heading the active state steers toward, if it has one: the line of sight in
+    /// TARGET_HOLD, the wall's heading in MAX_TURN and HOLD_ALONG_OBS, the aimpoint's bearing in
+    /// HEAD_TO_CORNER (the m-files' `targdir` and `Command`); `None` in STRAIGHT, which holds
+    /// whatever heading it has. As chart data, it is the last value a `during` action computed.
+    pub heading_cmd: Option<Heading>,
 }
 
 /// `Ocurr` of `get_obs.m` / `get_obs2.m`, decoded: 0, -1, an index, or an index + 10000.
@@ -144,6 +149,8 @@ pub struct Automaton {
     hit: bool,
     turn_dir: TurnDir,
     command: Heading,
+    /// `targdir` as TARGET_HOLD last computed it.
+    targdir: Heading,
     /// `Obs` of HEADHOLD_OBS: the obstacle being paralleled.
     obs: Option<Detection>,
     /// The obstacle HEADHOLD_CORNER / COORTURN works on (`Obstacles(Ocurr,:)`).
@@ -173,6 +180,7 @@ impl Automaton {
             hit: false,
             turn_dir: TurnDir::Toward(End::A),
             command: Heading::NORTH,
+            targdir: Heading::NORTH,
             obs: None,
             current: None,
         }
@@ -215,6 +223,11 @@ impl Automaton {
             state,
             transition,
             processing: self.processing(state),
+            heading_cmd: match state {
+                State::Straight => None,
+                State::TargetHold => Some(self.targdir),
+                State::MaxTurn | State::HoldAlongObs | State::HeadToCorner => Some(self.command),
+            },
         }
     }
 
@@ -324,6 +337,7 @@ impl Automaton {
                 self.good_aim = check_ang(targdir, psi, self.params.off_target_tol_rad);
             }
             State::TargetHold => {
+                self.targdir = targdir;
                 self.ocurr = self.get_obs(input, targdir);
                 self.rc = self.proportional(targdir, psi);
                 self.good_aim = check_ang(targdir, psi, self.params.on_target_tol_rad);

@@ -417,3 +417,23 @@ fn t3_4_11_head_to_corner_to_target_hold_once_out_of_the_line_of_sight() {
         Some(tr(State::HeadToCorner, State::TargetHold))
     );
 }
+
+#[test]
+fn the_commanded_heading_is_the_states_goal() {
+    let mut r = Rig::new();
+    let out = r.step((0.0, 0.0), 0.0, (0.0, 200.0), None, None);
+    assert_eq!(
+        out.heading_cmd, None,
+        "STRAIGHT holds whatever heading it has"
+    );
+    into_target_hold(&mut r);
+    let out = r.step((0.0, 0.0), 90.0, (100.0, 100.0), None, None);
+    let goal = out.heading_cmd.expect("TARGET_HOLD steers to the target");
+    assert!((goal.degrees() - 45.0).abs() < 1e-9, "{goal:?}");
+    // MAX_TURN: the wall's heading toward the chosen endpoint (east, 90 deg).
+    let mut r = Rig::new();
+    let o = seen(7, cross_wall(), Vec2::new(0.0, 0.0));
+    into_max_turn(&mut r, o);
+    let out = r.step((0.0, 0.0), 0.0, (0.0, 200.0), Some(o), Some(o));
+    assert!((out.heading_cmd.unwrap().degrees() - 90.0).abs() < 1e-9);
+}

@@ -13,9 +13,10 @@ pub const BASE_COLUMNS: &str = "t_s,east_m,north_m,heading_deg,yaw_rate_cmd_rps,
 /// The columns a 6-DOF flight adds (DESIGN.md), after the base ones.
 pub const AIRCRAFT_COLUMNS: &str =
     "altitude_m,speed_mps,bank_deg,pitch_deg,alpha_deg,elevator_deg,rudder_deg,throttle";
-/// mavguide's extensions, last: the target, the obstacle being processed, and on the last row
-/// how the flight ended (`reached`, `collided`, `timeout`).
-pub const EXTRA_COLUMNS: &str = "target_east_m,target_north_m,obstacle,event";
+/// mavguide's extensions, last: the target, the obstacle being processed, the heading the
+/// automaton steers toward (empty in STRAIGHT), and on the last row how the flight ended
+/// (`reached`, `collided`, `timeout`).
+pub const EXTRA_COLUMNS: &str = "target_east_m,target_north_m,obstacle,heading_cmd_deg,event";
 
 fn has_aircraft_columns(samples: &[Sample]) -> bool {
     samples.iter().any(|s| s.telemetry.altitude_m.is_some())
@@ -70,10 +71,14 @@ pub fn write_trajectory_csv(path: &Path, result: &FlightResult) -> Result<(), In
         }
         let obstacle = s.processing.map(|id| id.0.to_string()).unwrap_or_default();
         let event = if i == last { result.outcome.name() } else { "" };
+        let heading_cmd = s
+            .heading_cmd
+            .map(|h| format!("{:.6}", h.degrees()))
+            .unwrap_or_default();
         writeln!(
             w,
-            ",{:.6},{:.6},{},{}",
-            s.target.east, s.target.north, obstacle, event
+            ",{:.6},{:.6},{},{},{}",
+            s.target.east, s.target.north, obstacle, heading_cmd, event
         )
         .map_err(io)?;
     }
@@ -120,11 +125,12 @@ pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
         need("yaw_rate_rps")?,
         need("state")?,
     );
-    let (cte, ctn, co, cev) = (
+    let (cte, ctn, co, cev, chc) = (
         col("target_east_m"),
         col("target_north_m"),
         col("obstacle"),
         col("event"),
+        col("heading_cmd_deg"),
     );
     let aircraft: Vec<Option<usize>> = AIRCRAFT_COLUMNS.split(',').map(col).collect();
     let mut samples = Vec::new();
@@ -190,6 +196,7 @@ pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
                 .and_then(|c| f.get(c))
                 .and_then(|v| v.parse::<u32>().ok())
                 .map(ObstacleId),
+            heading_cmd: opt(chc).map(Heading::from_degrees),
             target,
             telemetry,
         });

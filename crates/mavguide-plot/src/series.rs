@@ -64,10 +64,23 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
     let mut out = Vec::new();
     let mut heading = series("heading", MAIN, col(s, |x| Some(x.heading.degrees())));
     heading.wrap_break = Some(180.0);
+    let mut commanded = series(
+        "commanded",
+        SECOND,
+        col(s, |x| x.heading_cmd.map(|h| h.degrees())),
+    );
+    commanded.wrap_break = Some(180.0);
+    let mut heading_series = vec![heading];
+    let title = if s.iter().any(|x| x.heading_cmd.is_some()) {
+        heading_series.insert(0, commanded);
+        "Heading (deg): commanded, actual"
+    } else {
+        "Heading (deg)"
+    };
     out.push(Panel {
         id: "panel-heading",
-        title: "Heading (deg)",
-        series: vec![heading],
+        title,
+        series: heading_series,
         y_range: Some((-180.0, 180.0)),
         y_step: Some(90.0),
         named: None,

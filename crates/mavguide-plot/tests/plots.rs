@@ -56,6 +56,7 @@ fn sample(t: f64, p: Vec2, state: State, telemetry: Telemetry) -> Sample {
         yaw_rate: YawRate::from_rps(0.2),
         state,
         processing: None,
+        heading_cmd: None,
         target: v(0.0, 100.0),
         telemetry,
     }

@@ -156,6 +156,8 @@ pub struct Sample {
     pub state: State,
     /// The obstacle the automaton is processing.
     pub processing: Option<ObstacleId>,
+    /// The heading the automaton steers toward (see `GuidanceOutput::heading_cmd`).
+    pub heading_cmd: Option<Heading>,
     /// The target's position.
     pub target: Vec2,
     /// Extra vehicle quantities.
@@ -330,6 +332,7 @@ fn sample(t_s: f64, vehicle: &dyn Vehicle, out: &GuidanceOutput, target: Vec2) -
         yaw_rate: vehicle.yaw_rate(),
         state: out.state,
         processing: out.processing,
+        heading_cmd: out.heading_cmd,
         target,
         telemetry: vehicle.telemetry(),
     }

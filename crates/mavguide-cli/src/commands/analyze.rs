@@ -141,6 +141,7 @@ fn write_step_plot(path: &Path, r: &mavguide_mav6dof::StepReport) -> Result<(), 
                 yaw_rate: YawRate::from_rps(rate),
                 state: State::Straight,
                 processing: None,
+                heading_cmd: None,
                 target: Vec2::default(),
                 telemetry: mavguide_vehicle::Telemetry {
                     altitude_m: Some(altitude),
