@@ -120,7 +120,7 @@ pub enum AnalyzeWhat {
         /// Simulated time, s.
         #[arg(long, default_value_t = 5.0)]
         duration: f64,
-        /// Also draw the response's time series to FILE.svg/.png.
+        /// Also draw the response against time to FILE.svg/.png.
         #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
         /// Aircraft.
@@ -133,6 +133,9 @@ pub enum AnalyzeWhat {
         /// Speeds, m/s.
         #[arg(long, value_delimiter = ',', default_value = "4,6,8,10,12,14,16")]
         speeds: Vec<f64>,
+        /// Also draw the curves to FILE.svg/.png.
+        #[arg(long, value_name = "FILE")]
+        plot: Option<PathBuf>,
         /// Aircraft.
         #[command(flatten)]
         aircraft: AircraftArgs,

@@ -150,6 +150,32 @@ fn analyze_turn_capability_has_figure_4_2_1_rows() {
 }
 
 #[test]
+fn analyze_draws_figure_4_2_1_and_the_step_response() {
+    let dir = tempfile::tempdir().unwrap();
+    let turn = dir.path().join("turn.svg");
+    let step = dir.path().join("step.png");
+    ok(&[
+        "analyze",
+        "turn-capability",
+        "--speeds",
+        "6,10,14",
+        "--plot",
+        turn.to_str().unwrap(),
+    ]);
+    ok(&[
+        "analyze",
+        "step",
+        "--duration",
+        "1",
+        "--plot",
+        step.to_str().unwrap(),
+    ]);
+    let svg = std::fs::read_to_string(&turn).unwrap();
+    assert!(svg.contains("Speed (m/s)") && svg.contains("sustained"));
+    assert_eq!(&std::fs::read(&step).unwrap()[1..4], b"PNG");
+}
+
+#[test]
 fn analyze_modes_lists_the_classical_modes() {
     let v = json(&["analyze", "modes", "--speed", "10", "--json"]);
     let names: Vec<&str> = v["modes"]

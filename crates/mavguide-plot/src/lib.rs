@@ -60,6 +60,8 @@ mod scene;
 mod series;
 mod svg;
 
+pub use series::{Chart, ChartLine, ChartPanel};
+
 use mavguide_core::Vec2;
 use mavguide_sim::{Collision, FlightResult, Outcome, Sample, TargetTrack, TransitionRecord};
 use mavguide_world::World;
@@ -227,6 +229,13 @@ pub fn time_series(
     format: Format,
 ) -> Result<Vec<u8>, PlotError> {
     let scene = series::scene(flight, world, opts)?;
+    render(&scene, format)
+}
+
+/// Line charts sharing one x axis, stacked: for analyses (turn capability against speed, a
+/// step response against time). `opts.size_px` is the whole picture.
+pub fn chart(chart: &Chart, opts: &PlotOptions, format: Format) -> Result<Vec<u8>, PlotError> {
+    let scene = series::chart_scene(chart, opts)?;
     render(&scene, format)
 }
 

@@ -13,7 +13,7 @@ const SECOND: Rgb = Rgb(0xd6, 0x5f, 0x00);
 
 /// One series: points `(t, value)`, `None` breaks the line.
 struct Series {
-    name: &'static str,
+    name: String,
     color: Rgb,
     width: f64,
     points: Vec<(f64, Option<f64>)>,
@@ -24,8 +24,8 @@ struct Series {
 }
 
 struct Panel {
-    id: &'static str,
-    title: &'static str,
+    id: String,
+    title: String,
     series: Vec<Series>,
     /// Fixed y range.
     y_range: Option<(f64, f64)>,
@@ -40,9 +40,9 @@ fn col(samples: &[Sample], f: impl Fn(&Sample) -> Option<f64>) -> Vec<(f64, Opti
         .collect()
 }
 
-fn series(name: &'static str, color: Rgb, points: Vec<(f64, Option<f64>)>) -> Series {
+fn series(name: &str, color: Rgb, points: Vec<(f64, Option<f64>)>) -> Series {
     Series {
-        name,
+        name: name.to_owned(),
         color,
         width: 1.4,
         points,
@@ -71,14 +71,14 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
     );
     commanded.wrap_break = Some(180.0);
     let mut heading_series = vec![heading];
-    let title = if s.iter().any(|x| x.heading_cmd.is_some()) {
+    let title: String = if s.iter().any(|x| x.heading_cmd.is_some()) {
         heading_series.insert(0, commanded);
-        "Heading (deg): commanded, actual"
+        "Heading (deg): commanded, actual".into()
     } else {
-        "Heading (deg)"
+        "Heading (deg)".into()
     };
     out.push(Panel {
-        id: "panel-heading",
+        id: "panel-heading".into(),
         title,
         series: heading_series,
         y_range: Some((-180.0, 180.0)),
@@ -86,8 +86,8 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
         named: None,
     });
     out.push(Panel {
-        id: "panel-yaw-rate",
-        title: "Yaw rate (rad/s): commanded, actual",
+        id: "panel-yaw-rate".into(),
+        title: "Yaw rate (rad/s): commanded, actual".into(),
         series: vec![
             series("commanded", SECOND, col(s, |x| Some(x.yaw_rate_cmd.rps()))),
             series("actual", MAIN, col(s, |x| Some(x.yaw_rate.rps()))),
@@ -99,8 +99,8 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
     let mut state = series("state", MAIN, col(s, |x| Some(x.state.number() as f64)));
     state.step = true;
     out.push(Panel {
-        id: "panel-state",
-        title: "State",
+        id: "panel-state".into(),
+        title: "State".into(),
         series: vec![state],
         y_range: Some((-0.5, 4.5)),
         y_step: Some(1.0),
@@ -119,8 +119,8 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
     });
     if let Some(w) = world {
         out.push(Panel {
-            id: "panel-clearance",
-            title: "Clearance to the nearest wall (m)",
+            id: "panel-clearance".into(),
+            title: "Clearance to the nearest wall (m)".into(),
             series: vec![series(
                 "clearance",
                 MAIN,
@@ -146,8 +146,8 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
         let pts = col(s, get);
         if pts.iter().any(|(_, v)| v.is_some()) {
             out.push(Panel {
-                id,
-                title,
+                id: id.into(),
+                title: title.into(),
                 series: vec![series(name, MAIN, pts)],
                 y_range: None,
                 y_step: None,
@@ -227,18 +227,103 @@ pub(crate) fn scene(
     world: Option<&World>,
     opts: &PlotOptions,
 ) -> Result<Scene, PlotError> {
-    let (w, h) = check_size(opts)?;
     if flight.samples.is_empty() {
         return Err(PlotError::NoSamples);
     }
     let panels = panels(flight, world);
     let t0 = flight.samples[0].t_s;
-    let mut t1 = flight.samples[flight.samples.len() - 1].t_s;
+    let t1 = flight.samples[flight.samples.len() - 1].t_s;
+    let title = opts.title.clone().or_else(|| flight.label.clone());
+    stacked(&panels, (t0, t1), "Time (s)", title, opts)
+}
+
+/// A picture of stacked panels sharing one x axis (`chart`): each panel one or more named lines.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chart {
+    /// The picture's title.
+    pub title: Option<String>,
+    /// The shared x axis's title, e.g. `Speed (m/s)`.
+    pub x_title: String,
+    /// Panels, top to bottom.
+    pub panels: Vec<ChartPanel>,
+}
+
+/// One panel of a [`Chart`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChartPanel {
+    /// Title above the panel (with units).
+    pub title: String,
+    /// Its lines; a legend names them when there are several.
+    pub lines: Vec<ChartLine>,
+}
+
+/// One line of a [`ChartPanel`]: points `(x, y)` in increasing x.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChartLine {
+    /// Legend name (also the SVG class `series NAME`).
+    pub name: String,
+    /// The points; a non-finite y breaks the line.
+    pub points: Vec<(f64, f64)>,
+}
+
+const PALETTE: [Rgb; 3] = [MAIN, SECOND, Rgb(0x2a, 0x9d, 0x3f)];
+
+pub(crate) fn chart_scene(chart: &Chart, opts: &PlotOptions) -> Result<Scene, PlotError> {
+    let xs = chart
+        .panels
+        .iter()
+        .flat_map(|p| p.lines.iter())
+        .flat_map(|l| l.points.iter().map(|&(x, _)| x))
+        .filter(|x| x.is_finite());
+    let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+        (lo.min(x), hi.max(x))
+    });
+    if !x0.is_finite() {
+        return Err(PlotError::NoSamples);
+    }
+    let panels: Vec<Panel> = chart
+        .panels
+        .iter()
+        .enumerate()
+        .map(|(i, p)| Panel {
+            id: format!("panel-{i}"),
+            title: p.title.clone(),
+            series: p
+                .lines
+                .iter()
+                .enumerate()
+                .map(|(k, l)| {
+                    series(
+                        &l.name,
+                        PALETTE[k % PALETTE.len()],
+                        l.points
+                            .iter()
+                            .map(|&(x, y)| (x, Some(y).filter(|v| v.is_finite())))
+                            .collect(),
+                    )
+                })
+                .collect(),
+            y_range: None,
+            y_step: None,
+            named: None,
+        })
+        .collect();
+    let title = opts.title.clone().or_else(|| chart.title.clone());
+    stacked(&panels, (x0, x1), &chart.x_title, title, opts)
+}
+
+fn stacked(
+    panels: &[Panel],
+    (t0, mut t1): (f64, f64),
+    x_title: &str,
+    title: Option<String>,
+    opts: &PlotOptions,
+) -> Result<Scene, PlotError> {
+    let (w, h) = check_size(opts)?;
     if t1.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) {
         t1 = t0 + 1.0;
     }
     let (left, right, bottom) = (140.0, 24.0, 56.0);
-    let title = opts.title.clone().or_else(|| flight.label.clone());
     let top = if title.is_some() { 44.0 } else { 10.0 };
     let gap = 26.0; // room for each panel's title
     let n = panels.len() as f64;
@@ -262,7 +347,7 @@ pub(crate) fn scene(
         };
         let last = i + 1 == panels.len();
         let spec = AxisSpec {
-            x_title: last.then_some("Time (s)"),
+            x_title: last.then_some(x_title),
             y_title: None,
             x_labels: last,
             y_named: p.named.as_deref(),
@@ -275,7 +360,7 @@ pub(crate) fn scene(
         let mut data = vec![grid(&f, &spec)];
         for s in &p.series {
             data.push(Node::shape(
-                Attrs::class(format!("series {}", s.name)).data("series", s.name),
+                Attrs::class(format!("series {}", s.name)).data("series", &s.name),
                 Shape::Path {
                     subpaths: lines(&f, s),
                     closed: false,
@@ -288,18 +373,18 @@ pub(crate) fn scene(
             axes(&f, &spec, Attrs::class("axes")),
             Node::text(
                 Attrs::class("panel-title"),
-                Text::new(left, y - 8.0, p.title, FONT + 1.0, Anchor::Start),
+                Text::new(left, y - 8.0, &p.title, FONT + 1.0, Anchor::Start),
             ),
         ];
         if p.series.len() > 1 {
             // A small legend at the panel's top right.
             let mut x = left + f.px.w;
             for s in p.series.iter().rev() {
-                let tw = crate::raster::text_width(s.name, FONT);
+                let tw = crate::raster::text_width(&s.name, FONT);
                 x -= tw;
                 children.push(Node::text(
                     Attrs::class("legend"),
-                    Text::new(x, y - 8.0, s.name, FONT, Anchor::Start),
+                    Text::new(x, y - 8.0, &s.name, FONT, Anchor::Start),
                 ));
                 x -= 26.0;
                 children.push(Node::shape(
@@ -312,7 +397,7 @@ pub(crate) fn scene(
         }
         scene
             .nodes
-            .push(Node::group(Attrs::id(p.id).with_class("panel"), children));
+            .push(Node::group(Attrs::id(&p.id).with_class("panel"), children));
     }
     if let Some(t) = title {
         scene.nodes.push(Node::text(

@@ -729,3 +729,50 @@ fn figure_3_4_6_from_a_real_flight() {
         std::fs::write(dir.join("zoom.png"), z).unwrap();
     }
 }
+
+#[test]
+fn a_chart_has_one_panel_per_entry_and_one_line_per_series() {
+    use mavguide_plot::{chart, Chart, ChartLine, ChartPanel, Format, PlotOptions};
+    let line = |name: &str, k: f64| ChartLine {
+        name: name.into(),
+        points: (0..10).map(|i| (i as f64, k * i as f64)).collect(),
+    };
+    let c = Chart {
+        title: Some("Turn capability".into()),
+        x_title: "Speed (m/s)".into(),
+        panels: vec![
+            ChartPanel {
+                title: "Turn rate (rad/s)".into(),
+                lines: vec![line("max", 1.0), line("sustained", 0.5)],
+            },
+            ChartPanel {
+                title: "Radius (m)".into(),
+                lines: vec![line("radius", 2.0)],
+            },
+        ],
+    };
+    let svg = String::from_utf8(chart(&c, &PlotOptions::default(), Format::Svg).unwrap()).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let panels = doc
+        .descendants()
+        .filter(|n| {
+            n.attribute("class")
+                .is_some_and(|c| c.split(' ').any(|w| w == "panel"))
+        })
+        .count();
+    assert_eq!(panels, 2);
+    for name in ["max", "sustained", "radius"] {
+        assert!(
+            doc.descendants()
+                .any(|n| n.attribute("data-series") == Some(name)),
+            "line {name}"
+        );
+    }
+    assert!(svg.contains("Speed (m/s)"));
+    let empty = Chart {
+        title: None,
+        x_title: "x".into(),
+        panels: vec![],
+    };
+    assert!(chart(&empty, &PlotOptions::default(), Format::Svg).is_err());
+}

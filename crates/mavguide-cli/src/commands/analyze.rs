@@ -81,9 +81,16 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
                     r.final_heading_rate_rps, r.final_bank_deg, r.final_alpha_deg, r.final_elevator_deg, r.final_airspeed_mps);
             }
         }
-        AnalyzeWhat::TurnCapability { speeds, aircraft } => {
+        AnalyzeWhat::TurnCapability {
+            speeds,
+            plot,
+            aircraft,
+        } => {
             let p = aircraft_params(&aircraft)?;
             let rows = analysis::turn_capability(&p, &speeds).map_err(bad)?;
+            if let Some(path) = &plot {
+                write_turn_plot(path, &rows)?;
+            }
             if aircraft.json {
                 print_json(&serde_json::json!({ "rows": rows }));
             } else {
@@ -122,44 +129,67 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The step response as a time series, through the plotting crate's flight view.
+/// The step response against time: heading rate (commanded and flown), bank, altitude.
 fn write_step_plot(path: &Path, r: &mavguide_mav6dof::StepReport) -> Result<(), Failure> {
-    use mavguide_core::{Heading, State, Vec2, YawRate};
-    let mut heading = 0.0;
-    let mut last_t = 0.0;
-    let samples: Vec<mavguide_sim::Sample> = r
-        .series
-        .iter()
-        .map(|&(t, rate, bank_deg, altitude)| {
-            heading += rate * (t - last_t);
-            last_t = t;
-            mavguide_sim::Sample {
-                t_s: t,
-                position: Vec2::default(),
-                heading: Heading::from_radians(heading),
-                yaw_rate_cmd: YawRate::from_rps(r.command_rps),
-                yaw_rate: YawRate::from_rps(rate),
-                state: State::Straight,
-                processing: None,
-                heading_cmd: None,
-                target: Vec2::default(),
-                telemetry: mavguide_vehicle::Telemetry {
-                    altitude_m: Some(altitude),
-                    bank_rad: Some(bank_deg.to_radians()),
-                    ..Default::default()
-                },
-            }
-        })
-        .collect();
-    let target = mavguide_sim::TargetTrack::Fixed(Vec2::default());
-    let view = mavguide_plot::FlightView {
-        samples: &samples,
-        transitions: &[],
-        collision: None,
-        target: &target,
-        label: Some(format!("heading-rate step to {:.2} rad/s", r.command_rps)),
+    use mavguide_plot::{Chart, ChartLine, ChartPanel};
+    let line = |name: &str, f: &dyn Fn(&(f64, f64, f64, f64)) -> f64| ChartLine {
+        name: name.to_owned(),
+        points: r.series.iter().map(|p| (p.0, f(p))).collect(),
+    };
+    let chart = Chart {
+        title: Some(format!(
+            "Heading-rate step to {:.2} rad/s from level trim",
+            r.command_rps
+        )),
+        x_title: "Time (s)".into(),
+        panels: vec![
+            ChartPanel {
+                title: "Heading rate (rad/s)".into(),
+                lines: vec![
+                    line("commanded", &|_| r.command_rps),
+                    line("heading rate", &|p| p.1),
+                ],
+            },
+            ChartPanel {
+                title: "Bank (deg)".into(),
+                lines: vec![line("bank", &|p| p.2)],
+            },
+            ChartPanel {
+                title: "Altitude (m)".into(),
+                lines: vec![line("altitude", &|p| p.3)],
+            },
+        ],
     };
     write_picture(path, &PictureArgs::default(), |opts, format| {
-        mavguide_plot::time_series(&view, None, opts, format)
+        mavguide_plot::chart(&chart, opts, format)
+    })
+}
+
+/// Figure 4.2.1: turn rate and radius against speed.
+fn write_turn_plot(path: &Path, rows: &[mavguide_mav6dof::TurnRow]) -> Result<(), Failure> {
+    use mavguide_plot::{Chart, ChartLine, ChartPanel};
+    let line = |name: &str, f: &dyn Fn(&mavguide_mav6dof::TurnRow) -> f64| ChartLine {
+        name: name.to_owned(),
+        points: rows.iter().map(|r| (r.speed_mps, f(r))).collect(),
+    };
+    let chart = Chart {
+        title: Some("Turn capability (thesis Figure 4.2.1)".into()),
+        x_title: "Speed (m/s)".into(),
+        panels: vec![
+            ChartPanel {
+                title: "Turn rate (rad/s)".into(),
+                lines: vec![
+                    line("max (formula)", &|r| r.max_turn_rate_rps),
+                    line("sustained (simulated)", &|r| r.sustained_turn_rate_rps),
+                ],
+            },
+            ChartPanel {
+                title: "Minimum turn radius (m)".into(),
+                lines: vec![line("min radius", &|r| r.min_radius_m)],
+            },
+        ],
+    };
+    write_picture(path, &PictureArgs::default(), |opts, format| {
+        mavguide_plot::chart(&chart, opts, format)
     })
 }
