@@ -132,7 +132,9 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
 /// The step response against time: heading rate (commanded and flown), bank, altitude.
 fn write_step_plot(path: &Path, r: &mavguide_mav6dof::StepReport) -> Result<(), Failure> {
     use mavguide_plot::{Chart, ChartLine, ChartPanel};
-    let line = |name: &str, f: &dyn Fn(&(f64, f64, f64, f64)) -> f64| ChartLine {
+    // (t, heading rate, bank deg, altitude), as `StepReport::series` has them.
+    type Point = (f64, f64, f64, f64);
+    let line = |name: &str, f: &dyn Fn(&Point) -> f64| ChartLine {
         name: name.to_owned(),
         points: r.series.iter().map(|p| (p.0, f(p))).collect(),
     };
