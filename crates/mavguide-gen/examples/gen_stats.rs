@@ -1,5 +1,6 @@
 //! Prints the statistics of each preset for a few seeds.
-use mavguide_gen::{generate_city, narrowest_passage, Preset};
+use mavguide_gen::{generate_city, Preset};
+use mavguide_world::narrowest_passage;
 use mavguide_world::{BuildOptions, World};
 
 fn main() {

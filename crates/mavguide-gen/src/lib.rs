@@ -17,12 +17,13 @@
 //!    minimum and one of exactly the maximum planted), vertices jittered;
 //! 3. the result is checked with [`World::build`]: no error, no overlap warning.
 //!
-//! [`narrowest_passage`] measures the streets of any [`World`]. The random stream is ChaCha8
+//! `mavguide_world::narrowest_passage` measures the streets of any [`World`]. The random stream is ChaCha8
 //! seeded from the seed, the same on every platform; the same parameters and seed give the
 //! same city.
 //!
 //! ```
-//! use mavguide_gen::{generate, narrowest_passage, Preset};
+//! use mavguide_gen::{generate, Preset};
+//! use mavguide_world::narrowest_passage;
 //! use mavguide_world::{BuildOptions, World};
 //! let features = generate(&Preset::ThesisEnv1.params(), 1).unwrap();
 //! let (world, _) = World::build(features, &BuildOptions::default()).unwrap();
@@ -32,7 +33,6 @@
 
 mod layout;
 mod params;
-mod passage;
 mod segment;
 mod shapes;
 
@@ -41,7 +41,6 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 pub use params::{CityParams, Preset, ShapeMix};
-pub use passage::{narrowest_passage, PassageReport};
 pub use shapes::{Shape, Side};
 
 /// Why a city could not be generated.

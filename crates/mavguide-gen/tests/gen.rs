@@ -2,9 +2,10 @@
 
 use mavguide_core::geometry::ray_segment_hit;
 use mavguide_core::Heading;
-use mavguide_gen::{generate, generate_city, narrowest_passage, GenError, Preset, Shape, Side};
+use mavguide_gen::{generate, generate_city, GenError, Preset, Shape, Side};
 use mavguide_maps::write::to_geojson_local;
 use mavguide_maps::{parse_geojson, MapOptions};
+use mavguide_world::narrowest_passage;
 use mavguide_world::{BuildOptions, World};
 
 /// (obstacles, min, mean, max) from the thesis, section 5.1.

@@ -19,6 +19,7 @@
 mod build;
 mod error;
 mod index;
+mod passage;
 mod stats;
 mod validate;
 mod voronoi;
@@ -28,6 +29,7 @@ use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::RTree;
 
 pub use error::{MapError, Warning};
+pub use passage::{narrowest_passage, PassageReport};
 pub use stats::{Bounds, MapStats};
 pub use validate::{MAX_COORD_M, MIN_EDGE_M, MIN_RING_AREA_M2};
 

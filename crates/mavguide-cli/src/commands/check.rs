@@ -11,7 +11,7 @@ const MIN_TURN_RADIUS_M: f64 = 5.0;
 pub(super) fn check(a: CheckArgs) -> Result<(), Failure> {
     let map = read_map(&a.map, &a.map_args)?;
     let s = map.world.stats();
-    let passage = mavguide_gen::narrowest_passage(&map.world);
+    let passage = mavguide_world::narrowest_passage(&map.world);
     let too_narrow = 2.0 * MIN_TURN_RADIUS_M;
     if let Some(p) = &passage {
         if p.narrowest_m < too_narrow {

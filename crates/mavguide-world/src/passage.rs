@@ -1,8 +1,8 @@
 //! Measuring streets: the narrowest free passage between distinct buildings.
 
+use crate::World;
 use mavguide_core::geometry::{point_segment_distance, segments_intersect};
 use mavguide_core::Vec2;
-use mavguide_world::World;
 
 /// The narrowest gap between walls of two distinct features of a map.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -118,7 +118,7 @@ pub fn narrowest_passage(world: &World) -> Option<PassageReport> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mavguide_world::{BuildOptions, MapFeature, MapGeometry};
+    use crate::{BuildOptions, MapFeature, MapGeometry};
 
     fn square(index: usize, x: f64, y: f64, w: f64, h: f64) -> MapFeature {
         MapFeature {
