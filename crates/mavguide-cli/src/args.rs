@@ -65,15 +65,20 @@ pub struct OsmArgs {
 /// `mavguide report`.
 #[derive(Debug, Args)]
 pub struct ReportArgs {
-    /// A trajectory CSV written by `mavguide run --trajectory` (for a batch, use `batch --report`).
+    /// A trajectory CSV (`run --trajectory`), or a batch's runs CSV (`batch --out`), whose runs
+    /// are re-flown (and checked to reproduce) for the report.
     pub input: PathBuf,
+    /// For a runs CSV: the scenario file the batch used (its sensors, guidance, vehicle, sim).
+    #[arg(long, value_name = "FILE.toml")]
+    pub scenario: Option<PathBuf>,
     /// The map the flight flew over.
     #[arg(long, value_name = "MAP")]
     pub map: PathBuf,
     /// Output HTML file (self-contained: open it in a browser, no network needed).
     #[arg(short = 'o', long = "output", value_name = "REPORT.html")]
     pub output: PathBuf,
-    /// Sensor range of the flight, metres (the length of the sensor rays shown).
+    /// Sensor range of a trajectory CSV's flight, metres (the length of the sensor rays shown;
+    /// a runs CSV takes it from the scenario).
     #[arg(long, value_name = "M", default_value_t = 20.0)]
     pub range: f64,
     /// Map reading.
@@ -198,8 +203,12 @@ pub struct CityArgs {
 /// `mavguide plot`.
 #[derive(Debug, Args)]
 pub struct PlotArgs {
-    /// A trajectory CSV written by `mavguide run --trajectory`.
+    /// A trajectory CSV (`run --trajectory`), or a batch's runs CSV (`batch --out`), whose runs
+    /// are re-flown (and checked to reproduce) to draw them.
     pub input: PathBuf,
+    /// For a runs CSV: the scenario file the batch used (its sensors, guidance, vehicle, sim).
+    #[arg(long, value_name = "FILE.toml")]
+    pub scenario: Option<PathBuf>,
     /// The map the flight flew over.
     #[arg(long, value_name = "MAP")]
     pub map: PathBuf,

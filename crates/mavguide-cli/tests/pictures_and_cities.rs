@@ -157,3 +157,44 @@ fn plot_reads_a_trajectory_csv_back() {
     .unwrap();
     assert!(labels.matches("state-label").count() >= 7);
 }
+
+#[test]
+fn plot_and_report_re_fly_a_batch_runs_csv_and_check_it_reproduces() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = examples().join("single-building.geojson");
+    let runs = dir.path().join("runs.csv");
+    ok(&[
+        "batch",
+        "--map",
+        s(&map),
+        "--area",
+        "-100,-20,100,220",
+        "--spacing",
+        "40",
+        "--out",
+        s(&runs),
+    ]);
+    let png = dir.path().join("batch.png");
+    ok(&["plot", s(&runs), "--map", s(&map), "-o", s(&png)]);
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    let html = dir.path().join("batch.html");
+    ok(&["report", s(&runs), "--map", s(&map), "-o", s(&html)]);
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(page.contains("report-data"));
+    // With other settings than the batch's, the runs don't reproduce: an input error, not a
+    // picture of other flights.
+    let other = dir.path().join("other.toml");
+    std::fs::write(&other, "[sensor]\nrange_m = 12.0\n").unwrap();
+    let out = mavguide(&[
+        "plot",
+        s(&runs),
+        "--map",
+        s(&map),
+        "-o",
+        s(&png),
+        "--scenario",
+        s(&other),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("does not reproduce"));
+}

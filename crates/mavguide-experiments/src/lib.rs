@@ -96,7 +96,7 @@ pub fn run_batch(
         plan.runs
             .par_iter()
             .map(|planned| {
-                let r = fly_one(world, template, planned);
+                let r = fly_run(world, template, planned).map(|(record, _)| record);
                 on_done();
                 r
             })
@@ -108,11 +108,14 @@ pub fn run_batch(
     })
 }
 
-fn fly_one(
+/// Flies one planned run with `template`'s settings, as [`run_batch`] does, and returns both its
+/// record and the whole flight (every step recorded): to re-fly runs of a batch for a report or a
+/// picture, the same flight bit for bit.
+pub fn fly_run(
     world: &World,
     template: &Scenario,
     planned: &PlannedRun,
-) -> Result<RunRecord, BatchError> {
+) -> Result<(RunRecord, mavguide_sim::FlightResult), BatchError> {
     let mut scenario = template.clone();
     scenario.start = planned.start;
     scenario.target = TargetTrack::Fixed(planned.target);
@@ -139,7 +142,7 @@ fn fly_one(
     let transitions = result.transitions.len().saturating_sub(1);
     let missed_corners = classify::missed_corners(&result.transitions, planned.target);
     let class = classify::classify(world, &result, &headings);
-    Ok(RunRecord {
+    let record = RunRecord {
         index: planned.index,
         start: planned.start,
         target: planned.target,
@@ -158,5 +161,6 @@ fn fly_one(
         missed_corners,
         class,
         path,
-    })
+    };
+    Ok((record, result))
 }

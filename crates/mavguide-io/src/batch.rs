@@ -7,7 +7,9 @@ use std::io::Write;
 use std::path::Path;
 
 /// The CSV header; `sweep_param,sweep_value` come first when the batch is a sweep.
-pub const RUNS_HEADER: &str = "index,start_east_m,start_north_m,start_heading_deg,target_east_m,target_north_m,outcome,class,time_s,path_length_m,min_clearance_m,min_target_distance_m,transitions,transitions_per_s,missed_corners,collision_east_m,collision_north_m,collision_obstacle";
+/// `start_heading_rad` (last) is the heading exactly, so that `plot`/`report` can re-fly a run
+/// bit for bit.
+pub const RUNS_HEADER: &str = "index,start_east_m,start_north_m,start_heading_deg,target_east_m,target_north_m,outcome,class,time_s,path_length_m,min_clearance_m,min_target_distance_m,transitions,transitions_per_s,missed_corners,collision_east_m,collision_north_m,collision_obstacle,start_heading_rad";
 
 /// One batch (or one point of a sweep) for the CSV writer.
 pub struct BatchRows<'a> {
@@ -45,7 +47,7 @@ pub fn write_runs_csv(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), Inpu
             };
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 r.index,
                 r.start.position.east,
                 r.start.position.north,
@@ -63,7 +65,8 @@ pub fn write_runs_csv(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), Inpu
                 r.missed_corners,
                 ce,
                 cn,
-                co
+                co,
+                r.start.heading.radians()
             )
             .map_err(io)?;
         }
@@ -186,4 +189,111 @@ impl BatchReport {
                 .collect(),
         }
     }
+}
+
+/// One row of a `batch --out` file, as much as re-flying it needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRow {
+    /// The sweep's parameter and value, for a sweep's file.
+    pub sweep: Option<(String, String)>,
+    /// Plan index.
+    pub index: usize,
+    /// Start position.
+    pub start: mavguide_core::Vec2,
+    /// Start heading.
+    pub heading: mavguide_core::Heading,
+    /// Target.
+    pub target: mavguide_core::Vec2,
+    /// Outcome name.
+    pub outcome: String,
+    /// Flight time, s (rounded to the microsecond, as written).
+    pub time_s: f64,
+}
+
+/// True when `path`'s header is a `batch --out` file's.
+pub fn is_runs_csv(path: &Path) -> bool {
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .next()
+                .map(|h| h.contains("start_east_m") && h.contains(",class,"))
+        })
+        .unwrap_or(false)
+}
+
+/// Reads a `batch --out` file back.
+pub fn read_runs_csv(path: &Path) -> Result<Vec<RunRow>, InputError> {
+    let text = std::fs::read_to_string(path).map_err(|source| InputError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    let bad = |line: usize, message: String| InputError::Parse {
+        path: path.to_owned(),
+        message: format!("line {line}: {message}"),
+    };
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or_else(|| bad(1, "empty file".into()))?
+        .split(',')
+        .collect();
+    let col = |name: &str| header.iter().position(|h| *h == name);
+    let need = |name: &str| col(name).ok_or_else(|| bad(1, format!("no `{name}` column")));
+    let (ci, cse, csn, cte, ctn, co, ct) = (
+        need("index")?,
+        need("start_east_m")?,
+        need("start_north_m")?,
+        need("target_east_m")?,
+        need("target_north_m")?,
+        need("outcome")?,
+        need("time_s")?,
+    );
+    let (chr, chd, cp, cv) = (
+        col("start_heading_rad"),
+        need("start_heading_deg")?,
+        col("sweep_param"),
+        col("sweep_value"),
+    );
+    let mut rows = Vec::new();
+    for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let n = i + 2;
+        let f: Vec<&str> = line.split(',').collect();
+        let get = |c: usize| f.get(c).copied().unwrap_or("");
+        let num = |c: usize, name: &str| {
+            get(c)
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(n, format!("`{name}` is not a finite number")))
+        };
+        let heading = match chr.map(get).filter(|s| !s.is_empty()) {
+            Some(r) => mavguide_core::Heading::from_radians(
+                r.parse::<f64>()
+                    .map_err(|_| bad(n, "`start_heading_rad` is not a number".into()))?,
+            ),
+            None => mavguide_core::Heading::from_degrees(num(chd, "start_heading_deg")?),
+        };
+        rows.push(RunRow {
+            sweep: match (cp, cv) {
+                (Some(p), Some(v)) => Some((get(p).to_owned(), get(v).to_owned())),
+                _ => None,
+            },
+            index: get(ci)
+                .parse()
+                .map_err(|_| bad(n, "`index` is not a run number".into()))?,
+            start: mavguide_core::Vec2::new(num(cse, "start_east_m")?, num(csn, "start_north_m")?),
+            heading,
+            target: mavguide_core::Vec2::new(
+                num(cte, "target_east_m")?,
+                num(ctn, "target_north_m")?,
+            ),
+            outcome: get(co).to_owned(),
+            time_s: num(ct, "time_s")?,
+        });
+    }
+    if rows.is_empty() {
+        return Err(bad(2, "no runs".into()));
+    }
+    Ok(rows)
 }

@@ -9,7 +9,8 @@ mod scenario;
 mod trajectory;
 
 pub use batch::{
-    write_runs_csv, BatchReport, BatchRows, FailureReport, SkippedReport, RUNS_HEADER,
+    is_runs_csv, read_runs_csv, write_runs_csv, BatchReport, BatchRows, FailureReport, RunRow,
+    SkippedReport, RUNS_HEADER,
 };
 pub use report::{CollisionReport, RunReport, TransitionReport};
 pub use scenario::{

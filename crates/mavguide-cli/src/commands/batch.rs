@@ -166,11 +166,13 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
         let template = &templates[0].scenario;
         let mut flown = Vec::new();
         for r in first.runs.iter().filter(|r| chosen.contains(&r.index)) {
-            let mut s = template.clone();
-            s.start = r.start;
-            s.target = mavguide_sim::TargetTrack::Fixed(r.target);
-            s.sim.record_trajectory = true;
-            let f = mavguide_sim::fly(world, &s).map_err(|e| Failure::Other(e.to_string()))?;
+            let planned = mavguide_experiments::PlannedRun {
+                index: r.index,
+                start: r.start,
+                target: r.target,
+            };
+            let (_, f) = mavguide_experiments::fly_run(world, template, &planned)
+                .map_err(|e| Failure::Other(e.to_string()))?;
             flown.push((r.index, f));
         }
         let mut view = mavguide_report::BatchView::new(
