@@ -210,36 +210,24 @@ pub struct RunRow {
     pub time_s: f64,
 }
 
-/// True when `path`'s header is a `batch --out` file's.
+/// True when `path`'s header is a `batch --out` file's (reads the first line only).
 pub fn is_runs_csv(path: &Path) -> bool {
-    std::fs::read_to_string(path)
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .next()
-                .map(|h| h.contains("start_east_m") && h.contains(",class,"))
-        })
-        .unwrap_or(false)
+    use std::io::BufRead;
+    let mut header = String::new();
+    std::fs::File::open(path)
+        .map(|f| std::io::BufReader::new(f).read_line(&mut header))
+        .is_ok_and(|r| r.is_ok())
+        && header.contains("start_east_m")
+        && header.contains(",class,")
 }
 
 /// Reads a `batch --out` file back.
 pub fn read_runs_csv(path: &Path) -> Result<Vec<RunRow>, InputError> {
-    let text = std::fs::read_to_string(path).map_err(|source| InputError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    let bad = |line: usize, message: String| InputError::Parse {
-        path: path.to_owned(),
-        message: format!("line {line}: {message}"),
-    };
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines
-        .next()
-        .ok_or_else(|| bad(1, "empty file".into()))?
-        .split(',')
-        .collect();
-    let col = |name: &str| header.iter().position(|h| *h == name);
-    let need = |name: &str| col(name).ok_or_else(|| bad(1, format!("no `{name}` column")));
+    let text = crate::csv::read_text(path)?;
+    let table = crate::csv::Table::parse(path, &text)?;
+    let bad = |line: usize, message: String| table.error(line, message);
+    let col = |name: &str| table.col(name);
+    let need = |name: &str| table.need(name);
     let (ci, cse, csn, cte, ctn, co, ct) = (
         need("index")?,
         need("start_east_m")?,
@@ -256,9 +244,8 @@ pub fn read_runs_csv(path: &Path) -> Result<Vec<RunRow>, InputError> {
         col("sweep_value"),
     );
     let mut rows = Vec::new();
-    for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-        let n = i + 2;
-        let f: Vec<&str> = line.split(',').collect();
+    for (n, f) in &table.rows {
+        let n = *n;
         let get = |c: usize| f.get(c).copied().unwrap_or("");
         let num = |c: usize, name: &str| {
             get(c)

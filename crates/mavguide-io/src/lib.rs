@@ -4,6 +4,7 @@
 #![deny(missing_docs)]
 
 mod batch;
+mod csv;
 mod report;
 mod scenario;
 mod trajectory;

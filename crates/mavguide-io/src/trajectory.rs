@@ -99,23 +99,11 @@ pub struct TrajectoryFile {
 /// Reads a trajectory CSV written by `mavguide run --trajectory`. Columns are found by name, so
 /// files with more columns (or without the extensions) read too.
 pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
-    let text = std::fs::read_to_string(path).map_err(|source| InputError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    let bad = |line: usize, message: String| InputError::Parse {
-        path: path.to_owned(),
-        message: format!("line {line}: {message}"),
-    };
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines
-        .next()
-        .ok_or_else(|| bad(1, "empty file".into()))?
-        .split(',')
-        .map(str::trim)
-        .collect();
-    let col = |name: &str| header.iter().position(|h| *h == name);
-    let need = |name: &str| col(name).ok_or_else(|| bad(1, format!("no `{name}` column")));
+    let text = crate::csv::read_text(path)?;
+    let table = crate::csv::Table::parse(path, &text)?;
+    let bad = |line: usize, message: String| table.error(line, message);
+    let col = |name: &str| table.col(name);
+    let need = |name: &str| table.need(name);
     let (ct, ce, cn, ch, cc, cr, cs) = (
         need("t_s")?,
         need("east_m")?,
@@ -136,12 +124,8 @@ pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
     let mut samples = Vec::new();
     let mut transitions: Vec<TransitionRecord> = Vec::new();
     let mut outcome = None;
-    for (i, line) in lines.enumerate() {
-        let n = i + 2;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let f: Vec<&str> = line.split(',').map(str::trim).collect();
+    for (n, f) in &table.rows {
+        let n = *n;
         let num = |c: usize, name: &str| -> Result<f64, InputError> {
             f.get(c)
                 .and_then(|v| v.parse::<f64>().ok())
