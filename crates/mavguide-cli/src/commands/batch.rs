@@ -156,7 +156,7 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
             .iter()
             .filter(|r| r.outcome != mavguide_sim::Outcome::Reached)
             .map(|r| r.index)
-            .take(12)
+            .take(super::REPORT_FAILED_TRAJECTORIES)
             .collect();
         if let Some(r) = first.runs.first() {
             if !chosen.contains(&r.index) {

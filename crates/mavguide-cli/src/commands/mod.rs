@@ -16,6 +16,10 @@ use mavguide_io::ScenarioFile;
 use mavguide_maps::{load_map, LoadedMap, MapOptions};
 use std::path::Path;
 
+/// A batch report embeds full trajectories (for its time slider) of the first run and of at most
+/// this many failed runs: more would make the page heavy.
+pub(super) const REPORT_FAILED_TRAJECTORIES: usize = 12;
+
 /// Runs the command.
 pub fn dispatch(cli: Cli) -> Result<(), Failure> {
     match cli.command {

@@ -166,7 +166,8 @@ struct Reflown {
 
 /// Re-flies the runs of a `batch --out` file (the first sweep value's, for a sweep) with the
 /// batch's scenario settings, checking that each reproduces the outcome and time written in the
-/// file. Returns the batch, the full flights of its first run and of up to 12 failures (for a
+/// file. Returns the batch, the full flights of its first run and of the first
+/// [`REPORT_FAILED_TRAJECTORIES`](super::REPORT_FAILED_TRAJECTORIES) failures (for a
 /// report's time slider), and the sensor range.
 fn refly(
     csv: &std::path::Path,
@@ -209,6 +210,7 @@ fn refly(
     let template = file.build(&label).map_err(input)?.scenario;
     let mut runs = Vec::with_capacity(rows.len());
     let mut flights = Vec::new();
+    let mut failures = 0;
     for (k, row) in rows.iter().enumerate() {
         let planned = mavguide_experiments::PlannedRun {
             index: row.index,
@@ -233,9 +235,12 @@ fn refly(
                 time
             )));
         }
-        // As `batch --report`: full flights for the first run and up to 12 failures.
+        // As `batch --report`: full flights for the first run and the first failures.
         let failed = record.outcome != mavguide_sim::Outcome::Reached;
-        if k == 0 || (failed && flights.len() < 13) {
+        if failed {
+            failures += 1;
+        }
+        if k == 0 || (failed && failures <= super::REPORT_FAILED_TRAJECTORIES) {
             flights.push((record.index, flight));
         }
         runs.push(record);
