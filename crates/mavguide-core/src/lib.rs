@@ -28,10 +28,12 @@ pub mod geometry;
 pub mod observation;
 pub mod obstacle;
 pub mod params;
+pub mod turn;
 pub mod units;
 
 pub use automaton::{Automaton, GuidanceInput, GuidanceOutput, State, Transition};
 pub use observation::{closest_on_ray, Detection, Observation, SensorModel};
 pub use obstacle::{Corner, End, Obstacle, ObstacleId};
 pub use params::ThesisParams;
+pub use turn::{TurnCapability, TurnState};
 pub use units::{Angle, Heading, Vec2, YawRate};
