@@ -65,22 +65,20 @@ pub struct OsmArgs {
 /// `mavguide report`.
 #[derive(Debug, Args)]
 pub struct ReportArgs {
-    /// A trajectory CSV (`run --trajectory`), or a batch's runs CSV (`batch --out`), whose runs
-    /// are re-flown (and checked to reproduce) for the report.
+    /// A trajectory CSV (`run --trajectory`), a run's JSON (`run --json`, re-flown from the
+    /// scenario it records), or a batch's runs CSV (`batch --out`, whose runs are re-flown);
+    /// re-flown runs are checked to reproduce.
     pub input: PathBuf,
-    /// For a runs CSV: the scenario file the batch used (its sensors, guidance, vehicle, sim).
+    /// The scenario file the flights used, instead of the one the input records (files written
+    /// by older versions record none).
     #[arg(long, value_name = "FILE.toml")]
     pub scenario: Option<PathBuf>,
-    /// The map the flight flew over.
+    /// The map the flight flew over, instead of the one its scenario names.
     #[arg(long, value_name = "MAP")]
-    pub map: PathBuf,
+    pub map: Option<PathBuf>,
     /// Output HTML file (self-contained: open it in a browser, no network needed).
     #[arg(short = 'o', long = "output", value_name = "REPORT.html")]
     pub output: PathBuf,
-    /// Sensor range of a trajectory CSV's flight, metres (the length of the sensor rays shown;
-    /// a runs CSV takes it from the scenario).
-    #[arg(long, value_name = "M", default_value_t = 20.0)]
-    pub range: f64,
     /// Map reading.
     #[command(flatten)]
     pub map_args: MapArgs,
@@ -203,15 +201,17 @@ pub struct CityArgs {
 /// `mavguide plot`.
 #[derive(Debug, Args)]
 pub struct PlotArgs {
-    /// A trajectory CSV (`run --trajectory`), or a batch's runs CSV (`batch --out`), whose runs
-    /// are re-flown (and checked to reproduce) to draw them.
+    /// A trajectory CSV (`run --trajectory`), a run's JSON (`run --json`, re-flown from the
+    /// scenario it records), or a batch's runs CSV (`batch --out`, whose runs are re-flown);
+    /// re-flown runs are checked to reproduce.
     pub input: PathBuf,
-    /// For a runs CSV: the scenario file the batch used (its sensors, guidance, vehicle, sim).
+    /// The scenario file the flights used, instead of the one the input records (files written
+    /// by older versions record none).
     #[arg(long, value_name = "FILE.toml")]
     pub scenario: Option<PathBuf>,
-    /// The map the flight flew over.
+    /// The map the flight flew over, instead of the one its scenario names.
     #[arg(long, value_name = "MAP")]
-    pub map: PathBuf,
+    pub map: Option<PathBuf>,
     /// Output picture: .svg or .png.
     #[arg(short = 'o', long = "output", value_name = "FIG.svg|FIG.png")]
     pub output: PathBuf,
@@ -318,6 +318,9 @@ pub struct ScenarioFlags {
     /// Guidance.
     #[arg(long, value_enum)]
     pub guidance: Option<GuidanceArg>,
+    /// Sensor: the thesis's two rays or a scan (default: the guidance's own).
+    #[arg(long, value_enum)]
+    pub sensor: Option<SensorKindArg>,
     /// Sensor detection range, metres.
     #[arg(long, value_name = "M")]
     pub range: Option<f64>,
@@ -426,6 +429,15 @@ pub enum GuidanceArg {
     Thesis,
     /// Guidance beyond the thesis.
     Enhanced,
+}
+
+/// `--sensor`.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum SensorKindArg {
+    /// The thesis's two rays (direct path, line of sight), reporting wall segments.
+    Rays,
+    /// A fan of range returns over a field of view, as a scanning lidar.
+    Scan,
 }
 
 /// `--sensor-model`.

@@ -12,7 +12,10 @@
 //! command here is the m-files' `Rc` with its sign flipped.
 
 use crate::geometry;
-use crate::observation::{Detection, Observation, SensorModel};
+use crate::guidance::{
+    Guidance, GuidanceInput, GuidanceOutput, Sensing, SensorKind, StateChange, StateLabel,
+};
+use crate::observation::{Detection, Observation, RaySensorSpec};
 use crate::obstacle::{Corner, End, ObstacleId};
 use crate::params::ThesisParams;
 use crate::units::{Heading, Vec2, YawRate};
@@ -58,17 +61,47 @@ impl State {
 
     /// The state called `name` (DESIGN.md spelling).
     pub fn from_name(name: &str) -> Option<State> {
-        [
-            State::Straight,
-            State::TargetHold,
-            State::MaxTurn,
-            State::HoldAlongObs,
-            State::HeadToCorner,
-        ]
-        .into_iter()
-        .find(|s| s.name() == name)
+        State::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// The five states in number order.
+    pub const ALL: [State; 5] = [
+        State::Straight,
+        State::TargetHold,
+        State::MaxTurn,
+        State::HoldAlongObs,
+        State::HeadToCorner,
+    ];
+
+    /// The state as the common guidance interface labels it.
+    pub fn label(self) -> StateLabel {
+        THESIS_STATES[self.number() as usize]
     }
 }
+
+/// The thesis's states as [`StateLabel`]s, in number order.
+pub const THESIS_STATES: [StateLabel; 5] = [
+    StateLabel {
+        number: 0,
+        name: "STRAIGHT",
+    },
+    StateLabel {
+        number: 1,
+        name: "TARGET_HOLD",
+    },
+    StateLabel {
+        number: 2,
+        name: "MAX_TURN",
+    },
+    StateLabel {
+        number: 3,
+        name: "HOLD_ALONG_OBS",
+    },
+    StateLabel {
+        number: 4,
+        name: "HEAD_TO_CORNER",
+    },
+];
 
 /// A change of state. `from` is `None` for the chart's default transition into STRAIGHT.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -79,9 +112,9 @@ pub struct Transition {
     pub to: State,
 }
 
-/// What the guidance reads at one step.
+/// What the chart reads at one step.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GuidanceInput {
+pub struct ChartInput {
     /// Own position, local frame.
     pub position: Vec2,
     /// Own heading.
@@ -92,9 +125,9 @@ pub struct GuidanceInput {
     pub observation: Observation,
 }
 
-/// What the guidance commands at one step.
+/// What the chart commands at one step.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GuidanceOutput {
+pub struct ChartOutput {
     /// Heading-rate command for the inner loop, positive = turn right.
     pub yaw_rate_cmd: YawRate,
     /// The active state after this step.
@@ -135,7 +168,7 @@ enum TurnDir {
 #[derive(Clone, Debug)]
 pub struct Automaton {
     params: ThesisParams,
-    model: SensorModel,
+    sensor: RaySensorSpec,
     state: Option<State>,
     /// `Rc`, in mavguide's sign convention.
     rc: YawRate,
@@ -158,17 +191,19 @@ pub struct Automaton {
 }
 
 impl Automaton {
-    /// A chart with the thesis's sensor model (5-point distances, `get_intersect.m` ray tests).
+    /// A chart fed by the thesis's sensors (20 m, 5-point distances, `get_intersect.m` ray
+    /// tests).
     pub fn new(params: ThesisParams) -> Self {
-        Self::with_sensor_model(params, SensorModel::Thesis)
+        Self::with_sensor(params, RaySensorSpec::default())
     }
 
-    /// A chart whose own distance and ray tests (`dist_to`, `get_oos`, the LOS check of
-    /// `get_obs2`) use `model`; it should match the sensors'.
-    pub fn with_sensor_model(params: ThesisParams, model: SensorModel) -> Self {
+    /// A chart fed by sensors of this range and model: its own distance and ray tests
+    /// (`dist_to`, `get_oos`, the LOS check of `get_obs2`) use the same model, and its range
+    /// tests the same range.
+    pub fn with_sensor(params: ThesisParams, sensor: RaySensorSpec) -> Self {
         Self {
             params,
-            model,
+            sensor,
             state: None,
             rc: YawRate::ZERO,
             ocurr: Sensed::Nothing,
@@ -196,8 +231,13 @@ impl Automaton {
         self.state
     }
 
+    /// The sensors it expects.
+    pub fn sensor(&self) -> &RaySensorSpec {
+        &self.sensor
+    }
+
     /// One chart execution. The first call takes the default transition into STRAIGHT.
-    pub fn step(&mut self, input: &GuidanceInput) -> GuidanceOutput {
+    pub fn execute(&mut self, input: &ChartInput) -> ChartOutput {
         let transition = match self.state {
             None => {
                 self.enter(State::Straight, input);
@@ -218,7 +258,7 @@ impl Automaton {
             },
         };
         let state = self.state.unwrap_or(State::Straight);
-        GuidanceOutput {
+        ChartOutput {
             yaw_rate_cmd: self.rc,
             state,
             transition,
@@ -244,7 +284,7 @@ impl Automaton {
 
     /// The outgoing transitions of `s`, in the order they are tested; the first valid one wins.
     /// Transition actions (`{Ocurr = Ocurr - 10000; turn_dir = ...}`) run here.
-    fn valid_transition(&mut self, s: State, input: &GuidanceInput) -> Option<State> {
+    fn valid_transition(&mut self, s: State, input: &ChartInput) -> Option<State> {
         match s {
             // 3.4.2, 3.4.3, 3.4.1.
             State::Straight | State::TargetHold => match self.ocurr {
@@ -283,7 +323,7 @@ impl Automaton {
                 if let Sensed::Avoid(d) = self.ocurr {
                     self.current = Some(d);
                     Some(State::MaxTurn) // 3.4.10
-                } else if self.obs_free || self.dist_curr > self.params.detection_range_m {
+                } else if self.obs_free || self.dist_curr > self.sensor.range_m {
                     Some(State::Straight) // 3.4.9
                 } else {
                     None
@@ -296,7 +336,7 @@ impl Automaton {
     }
 
     /// Entry actions of Figure A.3.2.
-    fn enter(&mut self, s: State, input: &GuidanceInput) {
+    fn enter(&mut self, s: State, input: &ChartInput) {
         self.state = Some(s);
         match s {
             State::Straight => {
@@ -328,7 +368,7 @@ impl Automaton {
     }
 
     /// During actions of Figure A.3.2.
-    fn during(&mut self, s: State, input: &GuidanceInput) {
+    fn during(&mut self, s: State, input: &ChartInput) {
         let psi = input.heading;
         let targdir = Heading::bearing(input.position, input.target);
         match s {
@@ -356,7 +396,7 @@ impl Automaton {
             }
             State::HoldAlongObs => {
                 if let Some(obs) = self.obs {
-                    self.dist_curr = self.model.distance(&obs.obstacle, input.position);
+                    self.dist_curr = self.sensor.model.distance(&obs.obstacle, input.position);
                     self.ocurr = self.get_obs2(input, targdir, obs);
                 }
                 self.rc = self.proportional(self.command, psi);
@@ -364,7 +404,7 @@ impl Automaton {
             }
             State::HeadToCorner => {
                 if let (Some(d), TurnDir::Corner(end)) = (self.current, self.turn_dir) {
-                    self.dist_curr = self.model.distance(&d.obstacle, input.position);
+                    self.dist_curr = self.sensor.model.distance(&d.obstacle, input.position);
                     // get_hhCommand.m: toward the aimpoint L metres out along the Voronoi vector.
                     let aim = d
                         .obstacle
@@ -373,7 +413,11 @@ impl Automaton {
                     self.command = Heading::bearing(input.position, aim);
                     self.rc = self.proportional(self.command, psi);
                     // get_oos.m.
-                    self.out_of_sight = !self.model.ray_hits(&d.obstacle, input.position, targdir);
+                    self.out_of_sight =
+                        !self
+                            .sensor
+                            .model
+                            .ray_hits(&d.obstacle, input.position, targdir);
                 }
             }
         }
@@ -381,7 +425,7 @@ impl Automaton {
 
     /// `get_obs.m`: what to react to, from the line-of-sight and direct-path sensors. Sets the
     /// global flags `LOS` and `HIT` as the m-file does.
-    fn get_obs(&mut self, input: &GuidanceInput, targdir: Heading) -> Sensed {
+    fn get_obs(&mut self, input: &ChartInput, targdir: Heading) -> Sensed {
         let p = &self.params;
         let psi = input.heading;
         let pos = input.position;
@@ -391,7 +435,7 @@ impl Automaton {
             // No obstacle in the line of sight: check the immediate path, only when the heading is
             // well off the target, and only out to 3/4 of the range.
             if psi.separation(targdir) > p.path_check_angle_rad {
-                let near = p.detection_range_m * p.path_check_range_frac;
+                let near = self.sensor.range_m * p.path_check_range_frac;
                 if let Some(d) = input
                     .observation
                     .direct_path
@@ -405,7 +449,7 @@ impl Automaton {
         };
         let o = &los_obs.obstacle;
         // Is the line-of-sight obstacle also in the direct path?
-        if self.model.ray_hits(o, pos, psi) {
+        if self.sensor.model.ray_hits(o, pos, psi) {
             self.hit = true;
             self.los = true;
             return Sensed::Avoid(los_obs);
@@ -460,7 +504,7 @@ impl Automaton {
     }
 
     /// `get_obs2.m`, HOLD_ALONG_OBS's look along the direct path for a new obstacle.
-    fn get_obs2(&mut self, input: &GuidanceInput, targdir: Heading, obs: Detection) -> Sensed {
+    fn get_obs2(&mut self, input: &ChartInput, targdir: Heading, obs: Detection) -> Sensed {
         let Some(new) = input.observation.direct_path.filter(|d| d.id != obs.id) else {
             self.hit = false;
             return Sensed::Nothing;
@@ -476,7 +520,10 @@ impl Automaton {
             return Sensed::Nothing;
         }
         self.hit = true;
-        self.los = self.model.ray_hits(&new.obstacle, input.position, targdir);
+        self.los = self
+            .sensor
+            .model
+            .ray_hits(&new.obstacle, input.position, targdir);
         Sensed::Avoid(new)
     }
 
@@ -550,4 +597,39 @@ fn check_ang(desired: Heading, psi: Heading, tol: f64) -> bool {
         t += 2.0 * core::f64::consts::PI;
     }
     libm::fabs(t) < tol
+}
+
+impl Guidance for Automaton {
+    fn sensor_kind(&self) -> SensorKind {
+        SensorKind::Rays
+    }
+
+    fn states(&self) -> &'static [StateLabel] {
+        &THESIS_STATES
+    }
+
+    /// One chart execution. Given a scan instead of its two rays, the chart sees nothing.
+    fn step(&mut self, input: &GuidanceInput<'_>) -> GuidanceOutput {
+        let observation = match input.sensing {
+            Sensing::Rays(o) => o,
+            Sensing::Scan(_) => Observation::default(),
+        };
+        let out = self.execute(&ChartInput {
+            position: input.position,
+            heading: input.heading,
+            target: input.target,
+            observation,
+        });
+        GuidanceOutput {
+            yaw_rate_cmd: out.yaw_rate_cmd,
+            state: out.state.label(),
+            state_change: out.transition.map(|t| StateChange {
+                from: t.from.map(State::label),
+                to: t.to.label(),
+            }),
+            processing: out.processing,
+            heading_cmd: out.heading_cmd,
+            memory_full: false,
+        }
+    }
 }

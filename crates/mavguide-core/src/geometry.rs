@@ -69,7 +69,11 @@ pub fn ray_hits_thesis(a: Vec2, b: Vec2, pos: Vec2, psi: Heading) -> bool {
 /// Exact ray-segment test: the ray from `pos` along `psi` meets the closed segment `a`-`b` at
 /// a distance >= 0 along the ray. Returns that distance.
 pub fn ray_segment_hit(a: Vec2, b: Vec2, pos: Vec2, psi: Heading) -> Option<f64> {
-    let d = Vec2::from_heading(psi);
+    ray_segment_hit_along(a, b, pos, Vec2::from_heading(psi))
+}
+
+/// [`ray_segment_hit`] for a ray given by its unit direction `d`.
+pub fn ray_segment_hit_along(a: Vec2, b: Vec2, pos: Vec2, d: Vec2) -> Option<f64> {
     let e = b - a;
     let denom = d.cross(e);
     let w = a - pos;

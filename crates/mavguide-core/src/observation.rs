@@ -37,6 +37,27 @@ impl SensorModel {
     }
 }
 
+/// The thesis's two range sensors: how far they see and how they measure (section 3.2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RaySensorSpec {
+    /// Detection range, metres (Table A.2.1: 20 m; 15 m in the Harvard Square runs). The
+    /// sensors report walls closer than this, and HOLD_ALONG_OBS leaves its wall when it is
+    /// farther than this.
+    pub range_m: f64,
+    /// Distance and ray-hit model.
+    pub model: SensorModel,
+}
+
+impl Default for RaySensorSpec {
+    /// The thesis's sensors: 20 m, its Matlab's distance and ray tests.
+    fn default() -> Self {
+        Self {
+            range_m: 20.0,
+            model: SensorModel::Thesis,
+        }
+    }
+}
+
 /// One obstacle reported by a sensor.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Detection {

@@ -4,11 +4,11 @@
 use core::f64::consts::PI;
 
 /// Every gain and tolerance of the thesis-mode automaton. Angles in radians, rates in rad/s.
+///
+/// Table A.2.1's detection range is not here: it is the sensors' ([`crate::RaySensorSpec`]),
+/// and the automaton reads it from there.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ThesisParams {
-    /// Obstacle detection range, m (Table A.2.1: 20 m; 15 m in the Harvard Square runs). The
-    /// sensors use it, and HOLD_ALONG_OBS leaves its obstacle when it is farther than this.
-    pub detection_range_m: f64,
     /// Heading tolerance for "already parallel to the obstacle in the line of sight" (0.05 rad;
     /// `get_obs.m` tests `1 - |cos| <= 0.00125`, i.e. tol^2/2).
     pub los_parallel_tol_rad: f64,
@@ -56,7 +56,6 @@ pub struct ThesisParams {
 impl Default for ThesisParams {
     fn default() -> Self {
         Self {
-            detection_range_m: 20.0,
             los_parallel_tol_rad: 0.05,
             off_target_tol_rad: 0.03,
             on_target_tol_rad: 0.02,
@@ -80,8 +79,7 @@ impl Default for ThesisParams {
 
 impl ThesisParams {
     /// The names of every parameter, as the scenario's `[guidance]` table spells them.
-    pub const NAMES: [&'static str; 18] = [
-        "detection_range_m",
+    pub const NAMES: [&'static str; 17] = [
         "los_parallel_tol_rad",
         "off_target_tol_rad",
         "on_target_tol_rad",
@@ -104,7 +102,6 @@ impl ThesisParams {
     /// A mutable reference to the parameter called `name`, or `None` for an unknown name.
     pub fn field_mut(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {
-            "detection_range_m" => &mut self.detection_range_m,
             "los_parallel_tol_rad" => &mut self.los_parallel_tol_rad,
             "off_target_tol_rad" => &mut self.off_target_tol_rad,
             "on_target_tol_rad" => &mut self.on_target_tol_rad,

@@ -3,8 +3,8 @@
 //! senses (Stateflow: transitions are tested before the `during` action that senses).
 
 use mavguide_core::{
-    Automaton, Detection, GuidanceInput, GuidanceOutput, Heading, Observation, Obstacle,
-    ObstacleId, State, ThesisParams, Transition, Vec2,
+    Automaton, ChartInput, ChartOutput, Detection, Heading, Observation, Obstacle, ObstacleId,
+    State, ThesisParams, Transition, Vec2,
 };
 
 fn deg(d: f64) -> Heading {
@@ -35,7 +35,7 @@ struct Rig {
 impl Rig {
     fn new() -> Self {
         let mut aut = Automaton::new(ThesisParams::default());
-        let first = aut.step(&input((0.0, 0.0), 0.0, (0.0, 200.0), None, None));
+        let first = aut.execute(&input((0.0, 0.0), 0.0, (0.0, 200.0), None, None));
         assert_eq!(
             first.transition,
             Some(Transition {
@@ -53,8 +53,9 @@ impl Rig {
         target: (f64, f64),
         los: Option<Detection>,
         path: Option<Detection>,
-    ) -> GuidanceOutput {
-        self.aut.step(&input(pos, heading_deg, target, los, path))
+    ) -> ChartOutput {
+        self.aut
+            .execute(&input(pos, heading_deg, target, los, path))
     }
 
     /// Steps with the same input until a transition, at most `n` steps; returns it.
@@ -83,8 +84,8 @@ fn input(
     target: (f64, f64),
     los: Option<Detection>,
     path: Option<Detection>,
-) -> GuidanceInput {
-    GuidanceInput {
+) -> ChartInput {
+    ChartInput {
         position: Vec2::new(pos.0, pos.1),
         heading: deg(heading_deg),
         target: Vec2::new(target.0, target.1),

@@ -5,7 +5,8 @@
 
 use mavguide_core::{Heading, ThesisParams, Vec2};
 use mavguide_experiments::{perimeter, run_batch, Summary};
-use mavguide_sim::{Guidance, Scenario, SimConfig, TargetTrack, VehicleModel};
+use mavguide_scenario::{GuidanceConfig, Scenario, VehicleConfig};
+use mavguide_sim::{SimConfig, TargetTrack};
 use mavguide_vehicle::{KinematicParams, Pose};
 use mavguide_world::{Bounds, BuildOptions, World};
 use std::time::Instant;
@@ -30,9 +31,9 @@ fn main() {
     for (name, vehicle) in [
         (
             "kinematic",
-            VehicleModel::Kinematic(KinematicParams::default()),
+            VehicleConfig::Kinematic(KinematicParams::default()),
         ),
-        ("mav6dof", VehicleModel::Mav6dof(Box::default())),
+        ("mav6dof", VehicleConfig::Mav6dof(Box::default())),
     ] {
         let template = Scenario {
             start: Pose {
@@ -41,7 +42,7 @@ fn main() {
             },
             target: TargetTrack::Fixed(Vec2::default()),
             sensor: Default::default(),
-            guidance: Guidance::Thesis(ThesisParams::default()),
+            guidance: GuidanceConfig::Thesis(ThesisParams::default()),
             vehicle,
             sim: SimConfig::default(),
         };

@@ -131,7 +131,7 @@ pub fn missed_corners(transitions: &[TransitionRecord], target: Vec2) -> usize {
     transitions
         .iter()
         .filter(|t| {
-            t.from == Some(State::HeadToCorner)
+            t.from == Some(State::HeadToCorner.label())
                 && t.heading.separation(Heading::bearing(t.position, target))
                     > core::f64::consts::FRAC_PI_2
         })

@@ -9,14 +9,17 @@
 
 mod classify;
 mod plan;
+mod refly;
 mod stats;
 
 pub use classify::{FailureClass, HEADING_AWAY_WINDOW_S, LOOP_MIN_INTERVAL_S};
 pub use plan::{perimeter, random_pairs, Plan, PlannedRun, Skipped};
+pub use refly::{first_and_failures, refly, RecordedRun, Reflown};
 pub use stats::{median, wilson_interval, Summary};
 
 use mavguide_core::Vec2;
-use mavguide_sim::{Collision, Outcome, Scenario, TargetTrack};
+use mavguide_scenario::{Prepared, Scenario};
+use mavguide_sim::{Collision, Outcome};
 use mavguide_vehicle::Pose;
 use mavguide_world::World;
 use rayon::prelude::*;
@@ -88,6 +91,9 @@ pub fn run_batch(
     threads: usize,
     on_done: &(dyn Fn() + Sync),
 ) -> Result<BatchResult, BatchError> {
+    let prepared = template
+        .prepare()
+        .map_err(|e| BatchError(format!("scenario: {e}")))?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -96,7 +102,7 @@ pub fn run_batch(
         plan.runs
             .par_iter()
             .map(|planned| {
-                let r = fly_run(world, template, planned).map(|(record, _)| record);
+                let r = fly_prepared(world, &prepared, planned).map(|(record, _)| record);
                 on_done();
                 r
             })
@@ -116,11 +122,19 @@ pub fn fly_run(
     template: &Scenario,
     planned: &PlannedRun,
 ) -> Result<(RunRecord, mavguide_sim::FlightResult), BatchError> {
-    let mut scenario = template.clone();
-    scenario.start = planned.start;
-    scenario.target = TargetTrack::Fixed(planned.target);
-    scenario.sim.record_trajectory = true;
-    let result = mavguide_sim::fly(world, &scenario)
+    let prepared = template
+        .prepare()
+        .map_err(|e| BatchError(format!("scenario: {e}")))?;
+    fly_prepared(world, &prepared, planned)
+}
+
+fn fly_prepared(
+    world: &World,
+    prepared: &Prepared<'_>,
+    planned: &PlannedRun,
+) -> Result<(RunRecord, mavguide_sim::FlightResult), BatchError> {
+    let result = prepared
+        .fly_run(world, planned.start, planned.target, true)
         .map_err(|e| BatchError(format!("run {}: {e}", planned.index)))?;
     let mut path: Vec<Vec2> = result
         .trajectory

@@ -2,8 +2,9 @@
 
 use mavguide_core::{Heading, ThesisParams, Vec2};
 use mavguide_experiments::{perimeter, random_pairs, run_batch, Summary};
+use mavguide_scenario::{GuidanceConfig, Scenario, VehicleConfig};
 use mavguide_sensors::SensorConfig;
-use mavguide_sim::{Guidance, Outcome, Scenario, SimConfig, TargetTrack, VehicleModel};
+use mavguide_sim::{Outcome, SimConfig, TargetTrack};
 use mavguide_vehicle::{KinematicParams, Pose};
 use mavguide_world::{Bounds, BuildOptions, MapFeature, MapGeometry, World};
 
@@ -55,8 +56,8 @@ fn template() -> Scenario {
         },
         target: TargetTrack::Fixed(Vec2::default()),
         sensor: SensorConfig::default(),
-        guidance: Guidance::Thesis(ThesisParams::default()),
-        vehicle: VehicleModel::Kinematic(KinematicParams::default()),
+        guidance: GuidanceConfig::Thesis(ThesisParams::default()),
+        vehicle: VehicleConfig::Kinematic(KinematicParams::default()),
         sim: SimConfig {
             max_time_s: 80.0,
             ..SimConfig::default()

@@ -3,13 +3,14 @@
 use crate::InputError;
 use mavguide_experiments::{BatchResult, Summary};
 use serde::Serialize;
-use std::io::Write;
 use std::path::Path;
 
 /// The CSV header; `sweep_param,sweep_value` come first when the batch is a sweep.
 /// `start_heading_rad` (last) is the heading exactly, so that `plot`/`report` can re-fly a run
 /// bit for bit.
-pub const RUNS_HEADER: &str = "index,start_east_m,start_north_m,start_heading_deg,target_east_m,target_north_m,outcome,class,time_s,path_length_m,min_clearance_m,min_target_distance_m,transitions,transitions_per_s,missed_corners,collision_east_m,collision_north_m,collision_obstacle,start_heading_rad";
+/// `scenario` (after it) holds, on the first row of each batch, the scenario its runs were flown
+/// with, as one line of JSON.
+pub const RUNS_HEADER: &str = "index,start_east_m,start_north_m,start_heading_deg,target_east_m,target_north_m,outcome,class,time_s,path_length_m,min_clearance_m,min_target_distance_m,transitions,transitions_per_s,missed_corners,collision_east_m,collision_north_m,collision_obstacle,start_heading_rad,scenario";
 
 /// One batch (or one point of a sweep) for the CSV writer.
 pub struct BatchRows<'a> {
@@ -17,6 +18,8 @@ pub struct BatchRows<'a> {
     pub sweep: Option<(&'a str, &'a str)>,
     /// The runs.
     pub batch: &'a BatchResult,
+    /// The scenario they were flown with (every field filled in), recorded with them.
+    pub scenario: Option<&'a crate::ScenarioFile>,
 }
 
 /// Writes the runs of `batches` to `path`, one row per run, numbers in Rust's shortest
@@ -26,16 +29,22 @@ pub fn write_runs_csv(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), Inpu
         path: path.to_owned(),
         source,
     };
-    let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+    let file = std::fs::File::create(path).map_err(io)?;
+    let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
+    let csv_err = |e: csv::Error| io(e.into());
     let sweep = batches.iter().any(|b| b.sweep.is_some());
+    let mut header: Vec<&str> = Vec::new();
     if sweep {
-        write!(w, "sweep_param,sweep_value,").map_err(io)?;
+        header.extend(["sweep_param", "sweep_value"]);
     }
-    writeln!(w, "{RUNS_HEADER}").map_err(io)?;
+    header.extend(RUNS_HEADER.split(','));
+    w.write_record(&header).map_err(csv_err)?;
     for b in batches {
-        for r in &b.batch.runs {
+        let scenario = b.scenario.map(|f| f.to_json().to_string());
+        for (k, r) in b.batch.runs.iter().enumerate() {
+            let mut row: Vec<String> = Vec::with_capacity(header.len());
             if let Some((p, v)) = b.sweep {
-                write!(w, "{p},{v},").map_err(io)?;
+                row.extend([p.to_owned(), v.to_owned()]);
             }
             let (ce, cn, co) = match r.collision {
                 Some(c) => (
@@ -45,30 +54,32 @@ pub fn write_runs_csv(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), Inpu
                 ),
                 None => Default::default(),
             };
-            writeln!(
-                w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                r.index,
-                r.start.position.east,
-                r.start.position.north,
-                r.start.heading.degrees(),
-                r.target.east,
-                r.target.north,
-                r.outcome.name(),
-                r.class.name(),
-                (r.time_s * 1e6).round() / 1e6,
-                r.path_length_m,
-                r.min_clearance_m,
-                r.min_target_distance_m,
-                r.transitions,
-                r.transitions_per_s,
-                r.missed_corners,
+            row.extend([
+                r.index.to_string(),
+                r.start.position.east.to_string(),
+                r.start.position.north.to_string(),
+                r.start.heading.degrees().to_string(),
+                r.target.east.to_string(),
+                r.target.north.to_string(),
+                r.outcome.name().to_owned(),
+                r.class.name().to_owned(),
+                ((r.time_s * 1e6).round() / 1e6).to_string(),
+                r.path_length_m.to_string(),
+                r.min_clearance_m.to_string(),
+                r.min_target_distance_m.to_string(),
+                r.transitions.to_string(),
+                r.transitions_per_s.to_string(),
+                r.missed_corners.to_string(),
                 ce,
                 cn,
                 co,
-                r.start.heading.radians()
-            )
-            .map_err(io)?;
+                r.start.heading.radians().to_string(),
+                match (&scenario, k) {
+                    (Some(text), 0) => text.clone(),
+                    _ => String::new(),
+                },
+            ]);
+            w.write_record(&row).map_err(csv_err)?;
         }
     }
     w.flush().map_err(io)
@@ -208,6 +219,8 @@ pub struct RunRow {
     pub outcome: String,
     /// Flight time, s (rounded to the microsecond, as written).
     pub time_s: f64,
+    /// The scenario recorded on this row (the first of each batch), if any.
+    pub scenario: Option<crate::ScenarioFile>,
 }
 
 /// True when `path`'s header is a `batch --out` file's (reads the first line only).
@@ -223,8 +236,7 @@ pub fn is_runs_csv(path: &Path) -> bool {
 
 /// Reads a `batch --out` file back.
 pub fn read_runs_csv(path: &Path) -> Result<Vec<RunRow>, InputError> {
-    let text = crate::csv::read_text(path)?;
-    let table = crate::csv::Table::parse(path, &text)?;
+    let table = crate::csv::Table::read(path)?;
     let bad = |line: usize, message: String| table.error(line, message);
     let col = |name: &str| table.col(name);
     let need = |name: &str| table.need(name);
@@ -237,16 +249,17 @@ pub fn read_runs_csv(path: &Path) -> Result<Vec<RunRow>, InputError> {
         need("outcome")?,
         need("time_s")?,
     );
-    let (chr, chd, cp, cv) = (
+    let (chr, chd, cp, cv, csc) = (
         col("start_heading_rad"),
         need("start_heading_deg")?,
         col("sweep_param"),
         col("sweep_value"),
+        col("scenario"),
     );
     let mut rows = Vec::new();
     for (n, f) in &table.rows {
         let n = *n;
-        let get = |c: usize| f.get(c).copied().unwrap_or("");
+        let get = |c: usize| f.get(c).unwrap_or("");
         let num = |c: usize, name: &str| {
             get(c)
                 .parse::<f64>()
@@ -277,6 +290,14 @@ pub fn read_runs_csv(path: &Path) -> Result<Vec<RunRow>, InputError> {
             ),
             outcome: get(co).to_owned(),
             time_s: num(ct, "time_s")?,
+            scenario: match csc.map(get).filter(|t| !t.is_empty()) {
+                None => None,
+                Some(text) => {
+                    let value: serde_json::Value = serde_json::from_str(text)
+                        .map_err(|e| bad(n, format!("the `scenario` cell is not JSON: {e}")))?;
+                    Some(crate::ScenarioFile::from_json(&value, path)?)
+                }
+            },
         });
     }
     if rows.is_empty() {

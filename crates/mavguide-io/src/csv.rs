@@ -1,46 +1,47 @@
-//! The little CSV reading both file readers share: columns found by name, errors naming the
-//! file and the line. mavguide's CSV files hold numbers and names only (no quoting).
+//! The CSV reading both file readers share, on the `csv` crate (quoted cells, files saved by
+//! spreadsheets): columns found by name, errors naming the file and the line.
 
 use crate::InputError;
 use std::path::Path;
 
-/// Reads `path` as text.
-pub(crate) fn read_text(path: &Path) -> Result<String, InputError> {
-    std::fs::read_to_string(path).map_err(|source| InputError::Io {
-        path: path.to_owned(),
-        source,
-    })
-}
-
-/// A CSV file split into its header and its non-blank rows, cells trimmed.
+/// A CSV file read into its header and its non-blank rows, cells trimmed.
 pub(crate) struct Table<'a> {
     path: &'a Path,
-    header: Vec<&'a str>,
+    header: csv::StringRecord,
     /// `(line number, cells)` of every non-blank row after the header.
-    pub(crate) rows: Vec<(usize, Vec<&'a str>)>,
+    pub(crate) rows: Vec<(usize, csv::StringRecord)>,
 }
 
 impl<'a> Table<'a> {
-    /// Splits `text`, read from `path`.
-    pub(crate) fn parse(path: &'a Path, text: &'a str) -> Result<Self, InputError> {
-        let mut lines = text.lines();
-        let split = |l: &'a str| l.split(',').map(str::trim).collect::<Vec<_>>();
-        let header = split(
-            lines
-                .next()
-                .ok_or_else(|| error(path, 1, "empty file".into()))?,
-        );
-        let rows = lines
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty())
-            .map(|(i, l)| (i + 2, split(l)))
-            .collect();
+    /// Reads `path`.
+    pub(crate) fn read(path: &'a Path) -> Result<Self, InputError> {
+        let file = std::fs::File::open(path).map_err(|source| InputError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        let mut reader = csv::ReaderBuilder::new()
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .from_reader(std::io::BufReader::new(file));
+        let header = reader.headers().map_err(|e| csv_error(path, e))?.clone();
+        if header.is_empty() || header.iter().all(str::is_empty) {
+            return Err(error(path, 1, "empty file".into()));
+        }
+        let mut rows = Vec::new();
+        for record in reader.records() {
+            let record = record.map_err(|e| csv_error(path, e))?;
+            if record.iter().all(str::is_empty) {
+                continue;
+            }
+            let line = record.position().map_or(0, |p| p.line() as usize);
+            rows.push((line, record));
+        }
         Ok(Table { path, header, rows })
     }
 
     /// The column called `name`, if there is one.
     pub(crate) fn col(&self, name: &str) -> Option<usize> {
-        self.header.iter().position(|h| *h == name)
+        self.header.iter().position(|h| h == name)
     }
 
     /// The column called `name`, or an error saying it is missing.
@@ -53,6 +54,16 @@ impl<'a> Table<'a> {
     pub(crate) fn error(&self, line: usize, message: String) -> InputError {
         error(self.path, line, message)
     }
+}
+
+fn csv_error(path: &Path, e: csv::Error) -> InputError {
+    let line = e.position().map_or(0, |p| p.line() as usize);
+    let message = match e.kind() {
+        csv::ErrorKind::Utf8 { .. } => "not UTF-8 text".to_owned(),
+        csv::ErrorKind::Io(io) => io.to_string(),
+        _ => e.to_string(),
+    };
+    error(path, line, message)
 }
 
 fn error(path: &Path, line: usize, message: String) -> InputError {

@@ -13,7 +13,7 @@ pub use batch::{
     is_runs_csv, read_runs_csv, write_runs_csv, BatchReport, BatchRows, FailureReport, RunRow,
     SkippedReport, RUNS_HEADER,
 };
-pub use report::{CollisionReport, RunReport, TransitionReport};
+pub use report::{read_run_json, CollisionReport, RunJsonFile, RunReport, TransitionReport};
 pub use scenario::{
     GuidanceSpec, ScenarioBuild, ScenarioFile, ScenarioSource, SensorSpec, SimSpec, StartSpec,
     TargetSpec, VehicleSpec,

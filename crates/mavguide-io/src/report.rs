@@ -22,6 +22,12 @@ pub struct RunReport {
     pub transitions: Vec<TransitionReport>,
     /// The states entered, in order (the `to` of every transition); an extension of DESIGN.md.
     pub state_sequence: Vec<&'static str>,
+    /// When the guidance's bounded memory filled up, s, or `null` (an extension).
+    pub memory_full_at_s: Option<f64>,
+    /// The scenario flown, every field filled in (the scenario file's fields, the map path
+    /// included): `mavguide report RUN.json` re-flies it (an extension).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scenario: Option<serde_json::Value>,
 }
 
 /// A collision in the report.
@@ -55,15 +61,15 @@ pub struct TransitionReport {
 }
 
 impl RunReport {
-    /// The report of `result`.
-    pub fn new(result: &FlightResult) -> Self {
+    /// The report of `result`, flown from `scenario` if known.
+    pub fn new(result: &FlightResult, scenario: Option<&crate::ScenarioFile>) -> Self {
         let transitions: Vec<TransitionReport> = result
             .transitions
             .iter()
             .map(|t| TransitionReport {
                 t_s: round(t.t_s, 1e6),
-                from: t.from.map(|s| s.name()),
-                to: t.to.name(),
+                from: t.from.map(|s| s.name),
+                to: t.to.name,
                 east: t.position.east,
                 north: t.position.north,
                 heading_deg: t.heading.degrees(),
@@ -83,6 +89,8 @@ impl RunReport {
             }),
             state_sequence: transitions.iter().map(|t| t.to).collect(),
             transitions,
+            memory_full_at_s: result.memory_full_at_s.map(|t| round(t, 1e6)),
+            scenario: scenario.map(crate::ScenarioFile::to_json),
         }
     }
 
@@ -95,4 +103,46 @@ impl RunReport {
 /// Step times are `k * dt`; print them without the binary-fraction tail (8.100000000000001).
 fn round(x: f64, scale: f64) -> f64 {
     (x * scale).round() / scale
+}
+
+/// What `mavguide report RUN.json` needs of a run's JSON: how it ended and the scenario that
+/// flies it again.
+#[derive(Debug, Clone)]
+pub struct RunJsonFile {
+    /// `outcome`.
+    pub outcome: String,
+    /// `time_s`.
+    pub time_s: f64,
+    /// `scenario`, if recorded.
+    pub scenario: Option<crate::ScenarioFile>,
+}
+
+/// Reads a run's JSON (`mavguide run --json > RUN.json`).
+pub fn read_run_json(path: &std::path::Path) -> Result<RunJsonFile, crate::InputError> {
+    let bad = |message: String| crate::InputError::Parse {
+        path: path.to_owned(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|source| crate::InputError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    let v: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| bad(format!("not JSON: {e}")))?;
+    let outcome = v["outcome"]
+        .as_str()
+        .ok_or_else(|| bad("no `outcome`: not a run's JSON (`mavguide run --json`)".into()))?
+        .to_owned();
+    let time_s = v["time_s"]
+        .as_f64()
+        .ok_or_else(|| bad("no `time_s` number".into()))?;
+    let scenario = match v.get("scenario") {
+        None | Some(serde_json::Value::Null) => None,
+        Some(s) => Some(crate::ScenarioFile::from_json(s, path)?),
+    };
+    Ok(RunJsonFile {
+        outcome,
+        time_s,
+        scenario,
+    })
 }

@@ -1,19 +1,26 @@
-//! Scenario files: DESIGN.md's TOML, every field optional with the thesis's default, unknown
-//! fields rejected.
+//! Scenario files: DESIGN.md's TOML, every field optional with its default, unknown fields
+//! rejected. Names (guidance modes, aircraft, sensors) are read into typed enums here; the
+//! defaults are the domain types' own (`SimConfig::default()`, the mode's default sensor...),
+//! never restated.
 
 use crate::InputError;
-use mavguide_core::{Heading, SensorModel, ThesisParams, Vec2};
+use mavguide_core::{
+    Angle, Heading, RaySensorSpec, ScanGeometry, SensorKind, SensorModel, ThesisParams, Vec2,
+};
 use mavguide_mav6dof::MavParams;
-use mavguide_sim::{Guidance, Scenario, SimConfig, TargetTrack, VehicleModel};
+use mavguide_scenario::{GuidanceConfig, GuidanceMode, Scenario, VehicleConfig, VehicleKind};
+use mavguide_sensors::SensorConfig;
+use mavguide_sim::{SimConfig, TargetTrack};
 use mavguide_vehicle::{KinematicParams, Pose};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// A scenario file as written. Command-line flags overwrite these fields before [`ScenarioFile::build`].
-#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
     /// The map, relative to the scenario file (resolved by [`ScenarioFile::read`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub map: Option<PathBuf>,
     /// Start pose.
     #[serde(default)]
@@ -21,7 +28,7 @@ pub struct ScenarioFile {
     /// The target.
     #[serde(default)]
     pub target: TargetSpec,
-    /// The sensors.
+    /// The sensor.
     #[serde(default)]
     pub sensor: SensorSpec,
     /// The guidance.
@@ -36,42 +43,196 @@ pub struct ScenarioFile {
 }
 
 /// `[start]`.
-#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct StartSpec {
     /// `[east, north]`, metres. Default `[0, 0]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub position: Option<[f64; 2]>,
     /// Degrees from north, clockwise. Default 0.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub heading_deg: Option<f64>,
 }
 
 /// `[target]`: a `position` or a `track`, not both.
-#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct TargetSpec {
     /// `[east, north]`, metres.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub position: Option<[f64; 2]>,
     /// `[[t_s, east, north], ...]`: linear between points, held before and after.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub track: Option<Vec<[f64; 3]>>,
 }
 
-/// `[sensor]`.
-#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+/// `[sensor]`: `kind = "rays"` (the thesis's two) or `"scan"`; unset, the guidance mode's own.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SensorSpec {
-    /// Detection range, metres. Default 20.
+    /// Which sensor. Default: the guidance mode's (thesis: `rays`).
+    #[serde(default, with = "named", skip_serializing_if = "Option::is_none")]
+    pub kind: Option<SensorKind>,
+    /// Detection range, metres. Default: the sensor's (rays: 20).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub range_m: Option<f64>,
-    /// `"thesis"` (5-point distances, `get_intersect.m` ray test; the default) or `"exact"`.
-    pub model: Option<String>,
+    /// Rays only: `"thesis"` (5-point distances, `get_intersect.m` ray test; the default) or `"exact"`.
+    #[serde(default, with = "named", skip_serializing_if = "Option::is_none")]
+    pub model: Option<SensorModel>,
+    /// Scan only: the field of view, degrees, centred on the heading.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fov_deg: Option<f64>,
+    /// Scan only: the number of rays across the field of view (or give `step_deg`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rays: Option<u32>,
+    /// Scan only: the angle between rays, degrees (instead of `rays`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub step_deg: Option<f64>,
 }
 
-/// `[guidance]`: `mode` and any Table A.2.1 parameter by name (see `docs/thesis-mapping.md`).
+/// `[guidance]`: `mode` and the mode's parameters by name (see `docs/scenario.md`).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct GuidanceSpec {
-    /// `"thesis"` (default).
-    pub mode: Option<String>,
-    /// Parameter overrides, in file order.
+    /// The mode. Default `thesis`.
+    pub mode: Option<GuidanceMode>,
+    /// Parameter overrides, in file order; checked against the mode's names when built.
     pub params: Vec<(String, f64)>,
+}
+
+/// `[vehicle]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    /// `"kinematic"` (default) or `"mav6dof"`.
+    #[serde(default, with = "named", skip_serializing_if = "Option::is_none")]
+    pub model: Option<VehicleKind>,
+    /// m/s. Default: the model's (10).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed_mps: Option<f64>,
+    /// Yaw-rate lag time constant, s. Kinematic only. Default 0.04.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub yaw_time_constant_s: Option<f64>,
+    /// Yaw-rate command saturation, rad/s. Kinematic only. Default 2.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_yaw_rate_rps: Option<f64>,
+    /// Altitude set-point of the 6-DOF aircraft's altitude hold, m. `mav6dof` only. Default 10.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub altitude_m: Option<f64>,
+    /// A TOML file of 6-DOF aircraft parameters (see `docs/aircraft-model.md`), relative to the
+    /// scenario file; fields not given keep the thesis MAV's values. `mav6dof` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub params: Option<PathBuf>,
+}
+
+/// `[sim]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimSpec {
+    /// Step, s. Default 0.01.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt_s: Option<f64>,
+    /// Time limit, s. Default 150.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_time_s: Option<f64>,
+    /// Capture radius, m. Default 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub capture_radius_m: Option<f64>,
+}
+
+/// Typed names read from and written as strings, with an error that lists the names allowed.
+trait Named: Sized + Copy {
+    /// What the field holds, for error messages.
+    const WHAT: &'static str;
+    fn all() -> Vec<Self>;
+    fn name(self) -> &'static str;
+    fn from_name(name: &str) -> Option<Self> {
+        Self::all().into_iter().find(|v| v.name() == name)
+    }
+    fn expected() -> String {
+        let names: Vec<String> = Self::all()
+            .iter()
+            .map(|v| format!("`{}`", v.name()))
+            .collect();
+        names.join(", ")
+    }
+}
+
+impl Named for GuidanceMode {
+    const WHAT: &'static str = "guidance mode";
+    fn all() -> Vec<Self> {
+        GuidanceMode::ALL.to_vec()
+    }
+    fn name(self) -> &'static str {
+        GuidanceMode::name(self)
+    }
+}
+
+impl Named for VehicleKind {
+    const WHAT: &'static str = "vehicle model";
+    fn all() -> Vec<Self> {
+        VehicleKind::ALL.to_vec()
+    }
+    fn name(self) -> &'static str {
+        VehicleKind::name(self)
+    }
+}
+
+impl Named for SensorKind {
+    const WHAT: &'static str = "sensor kind";
+    fn all() -> Vec<Self> {
+        vec![SensorKind::Rays, SensorKind::Scan]
+    }
+    fn name(self) -> &'static str {
+        mavguide_scenario::kind_name(self)
+    }
+}
+
+impl Named for SensorModel {
+    const WHAT: &'static str = "sensor model";
+    fn all() -> Vec<Self> {
+        vec![SensorModel::Thesis, SensorModel::Exact]
+    }
+    fn name(self) -> &'static str {
+        match self {
+            SensorModel::Thesis => "thesis",
+            SensorModel::Exact => "exact",
+        }
+    }
+}
+
+fn parse_named<T: Named>(name: &str) -> Result<T, String> {
+    T::from_name(name).ok_or_else(|| {
+        format!(
+            "unknown {} `{name}`; expected one of: {}",
+            T::WHAT,
+            T::expected()
+        )
+    })
+}
+
+/// serde `with` module for `Option<T: Named>` fields.
+mod named {
+    use super::{parse_named, Named};
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub(super) fn serialize<S: Serializer, T: Named>(
+        v: &Option<T>,
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(v) => s.serialize_str(v.name()),
+            None => s.serialize_none(),
+        }
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>, T: Named>(
+        d: D,
+    ) -> Result<Option<T>, D::Error> {
+        let name = String::deserialize(d)?;
+        parse_named(&name)
+            .map(Some)
+            .map_err(serde::de::Error::custom)
+    }
 }
 
 impl<'de> Deserialize<'de> for GuidanceSpec {
@@ -82,7 +243,9 @@ impl<'de> Deserialize<'de> for GuidanceSpec {
         for (key, value) in table {
             if key == "mode" {
                 match value {
-                    toml::Value::String(s) => spec.mode = Some(s),
+                    toml::Value::String(s) => {
+                        spec.mode = Some(parse_named(&s).map_err(D::Error::custom)?)
+                    }
                     other => {
                         return Err(D::Error::custom(format!(
                             "guidance.mode must be a string, got {}",
@@ -96,12 +259,6 @@ impl<'de> Deserialize<'de> for GuidanceSpec {
                 return Err(D::Error::custom(
                     "guidance.detection_range_m: set the detection range as sensor.range_m",
                 ));
-            }
-            if !ThesisParams::NAMES.contains(&key.as_str()) {
-                return Err(D::Error::custom(format!(
-                    "unknown guidance parameter `{key}`; expected `mode` or one of: {}",
-                    ThesisParams::NAMES[1..].join(", ")
-                )));
             }
             let v = match value {
                 toml::Value::Float(f) => f,
@@ -119,35 +276,18 @@ impl<'de> Deserialize<'de> for GuidanceSpec {
     }
 }
 
-/// `[vehicle]`.
-#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct VehicleSpec {
-    /// `"kinematic"` (default) or `"mav6dof"`.
-    pub model: Option<String>,
-    /// m/s. Default 10.
-    pub speed_mps: Option<f64>,
-    /// Yaw-rate lag time constant, s. Default 0.04.
-    pub yaw_time_constant_s: Option<f64>,
-    /// Yaw-rate command saturation, rad/s. Default 2. Kinematic only.
-    pub max_yaw_rate_rps: Option<f64>,
-    /// Altitude set-point of the 6-DOF aircraft's altitude hold, m. Default 10. `mav6dof` only.
-    pub altitude_m: Option<f64>,
-    /// A TOML file of 6-DOF aircraft parameters (see `docs/aircraft-model.md`), relative to the
-    /// scenario file; fields not given keep the thesis MAV's values. `mav6dof` only.
-    pub params: Option<PathBuf>,
-}
-
-/// `[sim]`.
-#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct SimSpec {
-    /// Step, s. Default 0.01.
-    pub dt_s: Option<f64>,
-    /// Time limit, s. Default 150.
-    pub max_time_s: Option<f64>,
-    /// Capture radius, m. Default 1.
-    pub capture_radius_m: Option<f64>,
+impl Serialize for GuidanceSpec {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(None)?;
+        if let Some(mode) = self.mode {
+            m.serialize_entry("mode", mode.name())?;
+        }
+        for (k, v) in &self.params {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
 }
 
 /// A scenario file's table before it is checked, so that a sweep can set any field by its
@@ -237,6 +377,30 @@ pub struct ScenarioBuild {
     pub map: PathBuf,
     /// The scenario.
     pub scenario: Scenario,
+    /// The file with every field filled in from the built scenario: what the outputs record,
+    /// and what rebuilds the same scenario.
+    pub resolved: ScenarioFile,
+}
+
+/// The error-building closure of [`ScenarioFile::build`].
+struct Origin<'a>(&'a str);
+
+impl Origin<'_> {
+    fn field(&self, field: &str, problem: impl Into<String>) -> InputError {
+        InputError::Field {
+            origin: self.0.to_owned(),
+            field: field.to_owned(),
+            problem: problem.into(),
+        }
+    }
+
+    fn finite2(&self, name: &str, v: [f64; 2]) -> Result<Vec2, InputError> {
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(Vec2::new(v[0], v[1]))
+        } else {
+            Err(self.field(name, format!("must be finite, got {v:?}")))
+        }
+    }
 }
 
 impl ScenarioFile {
@@ -253,132 +417,211 @@ impl ScenarioFile {
     /// The scenario with every missing field at its default. `origin` names where the values
     /// came from, for error messages.
     pub fn build(&self, origin: &str) -> Result<ScenarioBuild, InputError> {
-        let field = |field: &str, problem: String| InputError::Field {
-            origin: origin.to_owned(),
-            field: field.to_owned(),
-            problem,
-        };
-        let finite2 = |name: &str, v: [f64; 2]| {
-            if v.iter().all(|x| x.is_finite()) {
-                Ok(Vec2::new(v[0], v[1]))
-            } else {
-                Err(field(name, format!("must be finite, got {v:?}")))
-            }
-        };
+        let o = Origin(origin);
         let map = self
             .map
             .clone()
-            .ok_or_else(|| field("map", "no map given (set `map` or pass --map)".into()))?;
-        let position = finite2("start.position", self.start.position.unwrap_or([0.0, 0.0]))?;
-        let heading_deg = self.start.heading_deg.unwrap_or(0.0);
-        if !heading_deg.is_finite() {
-            return Err(field(
-                "start.heading_deg",
-                format!("must be finite, got {heading_deg}"),
-            ));
-        }
-        let target = match (&self.target.position, &self.target.track) {
-            (Some(_), Some(_)) => {
-                return Err(field(
-                    "target",
-                    "give either `position` or `track`, not both".into(),
-                ))
+            .ok_or_else(|| o.field("map", "no map given (set `map` or pass --map)"))?;
+        let start = self.build_start(&o)?;
+        let target = self.build_target(&o)?;
+        let guidance = self.build_guidance(&o)?;
+        let sensor = self.build_sensor(&o, &guidance)?;
+        let vehicle = self.build_vehicle(&o)?;
+        let sim = self.build_sim();
+        let scenario = Scenario {
+            start,
+            target,
+            sensor,
+            guidance,
+            vehicle,
+            sim,
+        };
+        let resolved = self.resolved(&map, &scenario);
+        Ok(ScenarioBuild {
+            map,
+            scenario,
+            resolved,
+        })
+    }
+
+    fn build_start(&self, o: &Origin) -> Result<Pose, InputError> {
+        let default = Scenario::default().start;
+        let position = match self.start.position {
+            Some(p) => o.finite2("start.position", p)?,
+            None => default.position,
+        };
+        let heading = match self.start.heading_deg {
+            Some(h) if !h.is_finite() => {
+                return Err(o.field("start.heading_deg", format!("must be finite, got {h}")))
             }
-            (Some(p), None) => TargetTrack::Fixed(finite2("target.position", *p)?),
+            Some(h) => Heading::from_degrees(h),
+            None => default.heading,
+        };
+        Ok(Pose { position, heading })
+    }
+
+    fn build_target(&self, o: &Origin) -> Result<TargetTrack, InputError> {
+        match (&self.target.position, &self.target.track) {
+            (Some(_), Some(_)) => {
+                Err(o.field("target", "give either `position` or `track`, not both"))
+            }
+            (Some(p), None) => Ok(TargetTrack::Fixed(o.finite2("target.position", *p)?)),
             (None, Some(track)) => {
                 if track.is_empty() {
-                    return Err(field(
+                    return Err(o.field(
                         "target.track",
-                        "needs at least one [t_s, east, north] point".into(),
+                        "needs at least one [t_s, east, north] point",
                     ));
                 }
                 let mut pts = Vec::with_capacity(track.len());
                 for (i, [t, e, n]) in track.iter().copied().enumerate() {
                     if !(t.is_finite() && e.is_finite() && n.is_finite()) {
-                        return Err(field("target.track", format!("point {i} must be finite")));
+                        return Err(o.field("target.track", format!("point {i} must be finite")));
                     }
                     pts.push((t, Vec2::new(e, n)));
                 }
-                TargetTrack::Track(pts)
+                Ok(TargetTrack::Track(pts))
             }
-            (None, None) => {
-                return Err(field(
-                    "target",
-                    "no target given (set `position` or `track`, or pass --target)".into(),
-                ))
-            }
-        };
-        let model = match self.sensor.model.as_deref() {
-            None | Some("thesis") => SensorModel::Thesis,
-            Some("exact") => SensorModel::Exact,
-            Some(other) => {
-                return Err(field(
-                    "sensor.model",
-                    format!("unknown model `{other}`; expected `thesis` or `exact`"),
-                ))
-            }
-        };
-        let sensor = mavguide_sensors::SensorConfig {
-            range_m: self.sensor.range_m.unwrap_or(20.0),
-            model,
-        };
-        let guidance = match self.guidance.mode.as_deref() {
-            None | Some("thesis") => {
+            (None, None) => Err(o.field(
+                "target",
+                "no target given (set `position` or `track`, or pass --target)",
+            )),
+        }
+    }
+
+    fn build_guidance(&self, o: &Origin) -> Result<GuidanceConfig, InputError> {
+        match self.guidance.mode.unwrap_or(GuidanceMode::Thesis) {
+            GuidanceMode::Thesis => {
                 let mut p = ThesisParams::default();
                 for (name, v) in &self.guidance.params {
-                    *p.field_mut(name).expect("checked when parsed") = *v;
+                    let slot = p.field_mut(name).ok_or_else(|| {
+                        o.field(
+                            &format!("guidance.{name}"),
+                            format!(
+                                "unknown parameter of thesis guidance; expected `mode` or one of: {}",
+                                ThesisParams::NAMES.join(", ")
+                            ),
+                        )
+                    })?;
+                    *slot = *v;
                 }
-                Guidance::Thesis(p)
+                Ok(GuidanceConfig::Thesis(p))
             }
-            Some("enhanced") => {
-                return Err(field(
-                    "guidance.mode",
-                    "`enhanced` guidance is not implemented yet; use `thesis`".into(),
-                ))
+            GuidanceMode::Enhanced => Err(o.field(
+                "guidance.mode",
+                "`enhanced` guidance is not implemented yet; use `thesis`",
+            )),
+        }
+    }
+
+    fn build_sensor(
+        &self,
+        o: &Origin,
+        guidance: &GuidanceConfig,
+    ) -> Result<SensorConfig, InputError> {
+        let s = &self.sensor;
+        let default = guidance.default_sensor();
+        let kind = s.kind.unwrap_or(default.kind());
+        match kind {
+            SensorKind::Rays => {
+                if s.fov_deg.is_some() || s.rays.is_some() || s.step_deg.is_some() {
+                    return Err(o.field(
+                        "sensor",
+                        "`fov_deg`, `rays` and `step_deg` are for kind = \"scan\"; the thesis's two rays have only `range_m` and `model`",
+                    ));
+                }
+                let d = match default {
+                    SensorConfig::Rays(r) => r,
+                    SensorConfig::Scan(_) => RaySensorSpec::default(),
+                };
+                Ok(SensorConfig::Rays(RaySensorSpec {
+                    range_m: s.range_m.unwrap_or(d.range_m),
+                    model: s.model.unwrap_or(d.model),
+                }))
             }
-            Some(other) => {
-                return Err(field(
-                    "guidance.mode",
-                    format!("unknown mode `{other}`; expected `thesis`"),
-                ))
+            SensorKind::Scan => {
+                if s.model.is_some() {
+                    return Err(o.field(
+                        "sensor.model",
+                        "is for kind = \"rays\"; a scan measures exact distances",
+                    ));
+                }
+                let d = match default {
+                    SensorConfig::Scan(g) => g,
+                    SensorConfig::Rays(_) => mavguide_sensors::DEFAULT_SCAN,
+                };
+                let fov = s.fov_deg.map_or(d.fov, Angle::from_degrees);
+                let rays = match (s.rays, s.step_deg) {
+                    (Some(_), Some(_)) => {
+                        return Err(o.field("sensor", "give `rays` or `step_deg`, not both"))
+                    }
+                    (Some(n), None) => n,
+                    (None, Some(step)) => {
+                        if !(step.is_finite() && step > 0.0) {
+                            return Err(o.field(
+                                "sensor.step_deg",
+                                format!("must be a positive number of degrees, got {step}"),
+                            ));
+                        }
+                        let full = fov.degrees() >= 360.0 - 1e-9;
+                        let n = (fov.degrees() / step).round() + if full { 0.0 } else { 1.0 };
+                        n.min(f64::from(u32::MAX)) as u32
+                    }
+                    (None, None) => u32::from(d.rays),
+                };
+                let max = u32::from(ScanGeometry::MAX_RAYS);
+                if !(1..=max).contains(&rays) {
+                    return Err(o.field(
+                        "sensor.rays",
+                        format!("a scan has 1 to {max} rays, got {rays}"),
+                    ));
+                }
+                let g = ScanGeometry {
+                    fov,
+                    rays: rays as u16,
+                    range_m: s.range_m.unwrap_or(d.range_m),
+                };
+                if !(g.fov.radians().is_finite()
+                    && g.fov.radians() > 0.0
+                    && g.fov.degrees() <= 360.0 + 1e-9)
+                {
+                    return Err(o.field(
+                        "sensor.fov_deg",
+                        format!("must be in (0, 360] degrees, got {}", g.fov.degrees()),
+                    ));
+                }
+                Ok(SensorConfig::Scan(g))
             }
-        };
+        }
+    }
+
+    fn build_vehicle(&self, o: &Origin) -> Result<VehicleConfig, InputError> {
         let v = &self.vehicle;
-        let vehicle = match v.model.as_deref() {
-            None | Some("kinematic") => {
+        match v.model.unwrap_or(VehicleKind::Kinematic) {
+            VehicleKind::Kinematic => {
                 if v.altitude_m.is_some() || v.params.is_some() {
-                    return Err(field(
+                    return Err(o.field(
                         "vehicle",
-                        "`altitude_m` and `params` are for the `mav6dof` model; the kinematic aircraft is planar".into(),
+                        "`altitude_m` and `params` are for the `mav6dof` model; the kinematic aircraft is planar",
                     ));
                 }
                 let d = KinematicParams::default();
-                VehicleModel::Kinematic(KinematicParams {
+                Ok(VehicleConfig::Kinematic(KinematicParams {
                     speed_mps: v.speed_mps.unwrap_or(d.speed_mps),
                     yaw_time_constant_s: v.yaw_time_constant_s.unwrap_or(d.yaw_time_constant_s),
                     max_yaw_rate_rps: v.max_yaw_rate_rps.unwrap_or(d.max_yaw_rate_rps),
-                })
+                }))
             }
-            Some("mav6dof") => {
+            VehicleKind::Mav6dof => {
                 if v.yaw_time_constant_s.is_some() || v.max_yaw_rate_rps.is_some() {
-                    return Err(field(
+                    return Err(o.field(
                         "vehicle",
-                        "`yaw_time_constant_s` and `max_yaw_rate_rps` are for the `kinematic` model; the 6-DOF aircraft's yaw loop is set in its `params` file".into(),
+                        "`yaw_time_constant_s` and `max_yaw_rate_rps` are for the `kinematic` model; the 6-DOF aircraft's yaw loop is set in its `params` file",
                     ));
                 }
                 let mut p = match &v.params {
                     None => MavParams::default(),
-                    Some(path) => {
-                        let text =
-                            std::fs::read_to_string(path).map_err(|source| InputError::Io {
-                                path: path.clone(),
-                                source,
-                            })?;
-                        MavParams::from_toml_str(&text).map_err(|e| InputError::Parse {
-                            path: path.clone(),
-                            message: e.to_string(),
-                        })?
-                    }
+                    Some(path) => read_mav_params(path)?,
                 };
                 if let Some(speed) = v.speed_mps {
                     p.autopilot.speed_mps = speed;
@@ -386,38 +629,120 @@ impl ScenarioFile {
                 if let Some(h) = v.altitude_m {
                     p.autopilot.altitude_m = h;
                 }
-                p.validate().map_err(|e| field("vehicle", e.to_string()))?;
-                VehicleModel::Mav6dof(Box::new(p))
+                p.validate()
+                    .map_err(|e| o.field("vehicle", e.to_string()))?;
+                Ok(VehicleConfig::Mav6dof(Box::new(p)))
             }
-            Some(other) => {
-                return Err(field(
-                    "vehicle.model",
-                    format!("unknown model `{other}`; expected `kinematic` or `mav6dof`"),
-                ))
-            }
-        };
+        }
+    }
+
+    fn build_sim(&self) -> SimConfig {
         let d = SimConfig::default();
-        let sim = SimConfig {
+        SimConfig {
             dt_s: self.sim.dt_s.unwrap_or(d.dt_s),
             max_time_s: self.sim.max_time_s.unwrap_or(d.max_time_s),
             capture_radius_m: self.sim.capture_radius_m.unwrap_or(d.capture_radius_m),
             ..d
+        }
+    }
+
+    /// This file with every field filled in from `built`: rebuilding it gives `built` again.
+    fn resolved(&self, map: &Path, built: &Scenario) -> ScenarioFile {
+        let start = StartSpec {
+            position: Some([built.start.position.east, built.start.position.north]),
+            heading_deg: Some(built.start.heading.degrees()),
         };
-        Ok(ScenarioBuild {
-            map,
-            scenario: Scenario {
-                start: Pose {
-                    position,
-                    heading: Heading::from_degrees(heading_deg),
-                },
-                target,
-                sensor,
-                guidance,
-                vehicle,
-                sim,
+        let target = match &built.target {
+            TargetTrack::Fixed(p) => TargetSpec {
+                position: Some([p.east, p.north]),
+                track: None,
             },
+            TargetTrack::Track(pts) => TargetSpec {
+                position: None,
+                track: Some(pts.iter().map(|(t, p)| [*t, p.east, p.north]).collect()),
+            },
+        };
+        let sensor = match built.sensor {
+            SensorConfig::Rays(r) => SensorSpec {
+                kind: Some(SensorKind::Rays),
+                range_m: Some(r.range_m),
+                model: Some(r.model),
+                ..SensorSpec::default()
+            },
+            SensorConfig::Scan(g) => SensorSpec {
+                kind: Some(SensorKind::Scan),
+                range_m: Some(g.range_m),
+                fov_deg: Some(g.fov.degrees()),
+                rays: Some(u32::from(g.rays)),
+                ..SensorSpec::default()
+            },
+        };
+        let guidance = match built.guidance {
+            GuidanceConfig::Thesis(p) => {
+                let mut p = p;
+                GuidanceSpec {
+                    mode: Some(GuidanceMode::Thesis),
+                    params: ThesisParams::NAMES
+                        .iter()
+                        .map(|n| (n.to_string(), *p.field_mut(n).expect("listed name")))
+                        .collect(),
+                }
+            }
+        };
+        let vehicle = match &built.vehicle {
+            VehicleConfig::Kinematic(k) => VehicleSpec {
+                model: Some(VehicleKind::Kinematic),
+                speed_mps: Some(k.speed_mps),
+                yaw_time_constant_s: Some(k.yaw_time_constant_s),
+                max_yaw_rate_rps: Some(k.max_yaw_rate_rps),
+                ..VehicleSpec::default()
+            },
+            VehicleConfig::Mav6dof(p) => VehicleSpec {
+                model: Some(VehicleKind::Mav6dof),
+                speed_mps: Some(p.autopilot.speed_mps),
+                altitude_m: Some(p.autopilot.altitude_m),
+                params: self.vehicle.params.clone(),
+                ..VehicleSpec::default()
+            },
+        };
+        ScenarioFile {
+            map: Some(map.to_owned()),
+            start,
+            target,
+            sensor,
+            guidance,
+            vehicle,
+            sim: SimSpec {
+                dt_s: Some(built.sim.dt_s),
+                max_time_s: Some(built.sim.max_time_s),
+                capture_radius_m: Some(built.sim.capture_radius_m),
+            },
+        }
+    }
+
+    /// The file as one line of JSON (what the trajectory CSV and the run JSON record).
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::to_value(self).expect("a scenario file always serializes")
+    }
+
+    /// The file recorded as JSON by [`Self::to_json`], read back; `origin` names where it was.
+    pub fn from_json(value: &serde_json::Value, origin: &Path) -> Result<ScenarioFile, InputError> {
+        ScenarioFile::deserialize(value).map_err(|e| InputError::Parse {
+            path: origin.to_owned(),
+            message: format!("the recorded scenario: {e}"),
         })
     }
+}
+
+fn read_mav_params(path: &Path) -> Result<MavParams, InputError> {
+    let text = std::fs::read_to_string(path).map_err(|source| InputError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    MavParams::from_toml_str(&text).map_err(|e| InputError::Parse {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })
 }
 
 #[cfg(test)]
@@ -451,9 +776,15 @@ capture_radius_m = 2.0
         )
         .unwrap();
         let b = f.build("test").unwrap();
-        let Guidance::Thesis(p) = b.scenario.guidance;
+        let GuidanceConfig::Thesis(p) = b.scenario.guidance;
         assert_eq!(p.turn_gain_per_s, 2.0);
-        assert_eq!(b.scenario.sensor.range_m, 15.0);
+        assert_eq!(b.scenario.sensor.range_m(), 15.0);
+        // The resolved file rebuilds the same scenario, also through JSON.
+        let again = ScenarioFile::from_json(&b.resolved.to_json(), Path::new("x"))
+            .unwrap()
+            .build("again")
+            .unwrap();
+        assert_eq!(again.scenario, b.scenario);
         assert_eq!(b.scenario.sim.dt_s, 0.02);
         assert!((b.scenario.start.heading.degrees() - 90.0).abs() < 1e-12);
     }
@@ -466,7 +797,7 @@ capture_radius_m = 2.0
         src.set("guidance.turn_gain_per_s", "2.5").unwrap();
         let f = src.parse().unwrap();
         assert_eq!(f.sensor.range_m, Some(15.0));
-        assert_eq!(f.vehicle.model.as_deref(), Some("kinematic"));
+        assert_eq!(f.vehicle.model, Some(VehicleKind::Kinematic));
         assert_eq!(f.guidance.params, vec![("turn_gain_per_s".to_owned(), 2.5)]);
         src.set("sensor.rnage_m", "15").unwrap();
         let e = src.parse().unwrap_err().to_string();
@@ -477,8 +808,16 @@ capture_radius_m = 2.0
     fn unknown_fields_are_errors_naming_them() {
         let e = ScenarioFile::parse("map = \"m\"\n[sim]\ndt = 0.1\n").unwrap_err();
         assert!(e.contains("dt"), "{e}");
-        let e = ScenarioFile::parse("[guidance]\nturn_gain = 1.0\n").unwrap_err();
+        let e = ScenarioFile::parse(
+            "map = \"m\"\n[guidance]\nturn_gain = 1.0\n[target]\nposition = [0, 1]\n",
+        )
+        .unwrap()
+        .build("f")
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("turn_gain"), "{e}");
+        let e = ScenarioFile::parse("[vehicle]\nmodel = \"jet\"\n").unwrap_err();
+        assert!(e.contains("jet") && e.contains("`mav6dof`"), "{e}");
         let e = ScenarioFile::parse("colour = 1\n").unwrap_err();
         assert!(e.contains("colour"), "{e}");
     }

@@ -2,10 +2,9 @@
 //! `mavguide plot`.
 
 use crate::InputError;
-use mavguide_core::{Heading, ObstacleId, State, Vec2, YawRate};
+use mavguide_core::{Heading, ObstacleId, Vec2, YawRate};
 use mavguide_sim::{FlightResult, Sample, TransitionRecord};
 use mavguide_vehicle::Telemetry;
-use std::io::Write;
 use std::path::Path;
 
 /// DESIGN.md's first seven columns.
@@ -14,50 +13,55 @@ pub const BASE_COLUMNS: &str = "t_s,east_m,north_m,heading_deg,yaw_rate_cmd_rps,
 pub const AIRCRAFT_COLUMNS: &str =
     "altitude_m,speed_mps,bank_deg,pitch_deg,alpha_deg,elevator_deg,rudder_deg,throttle";
 /// mavguide's extensions, last: the target, the obstacle being processed, the heading the
-/// automaton steers toward (empty in STRAIGHT), and on the last row how the flight ended
-/// (`reached`, `collided`, `timeout`).
-pub const EXTRA_COLUMNS: &str = "target_east_m,target_north_m,obstacle,heading_cmd_deg,event";
+/// guidance steers toward (empty when it has none), on the last row how the flight ended
+/// (`reached`, `collided`, `timeout`), and on the first row the scenario the flight came from,
+/// as one line of JSON (the run JSON's `scenario` object).
+pub const EXTRA_COLUMNS: &str =
+    "target_east_m,target_north_m,obstacle,heading_cmd_deg,event,scenario";
 
 fn has_aircraft_columns(samples: &[Sample]) -> bool {
     samples.iter().any(|s| s.telemetry.altitude_m.is_some())
 }
 
-/// Writes the flight's samples (recorded with `SimConfig::record_trajectory`) to `path`.
-pub fn write_trajectory_csv(path: &Path, result: &FlightResult) -> Result<(), InputError> {
-    let io = |source| InputError::Io {
+/// Writes the flight's samples (recorded with `SimConfig::record_trajectory`) to `path`, with
+/// the scenario it came from (if given) in the first row's `scenario` cell.
+pub fn write_trajectory_csv(
+    path: &Path,
+    result: &FlightResult,
+    scenario: Option<&crate::ScenarioFile>,
+) -> Result<(), InputError> {
+    let io = |e: std::io::Error| InputError::Io {
         path: path.to_owned(),
-        source,
+        source: e,
     };
     let file = std::fs::File::create(path).map_err(io)?;
-    let mut w = std::io::BufWriter::new(file);
+    let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
+    let csv_err = |e: csv::Error| io(e.into());
     let aircraft = has_aircraft_columns(&result.trajectory);
+    let mut header: Vec<&str> = BASE_COLUMNS.split(',').collect();
     if aircraft {
-        writeln!(w, "{BASE_COLUMNS},{AIRCRAFT_COLUMNS},{EXTRA_COLUMNS}").map_err(io)?;
-    } else {
-        writeln!(w, "{BASE_COLUMNS},{EXTRA_COLUMNS}").map_err(io)?;
+        header.extend(AIRCRAFT_COLUMNS.split(','));
     }
+    header.extend(EXTRA_COLUMNS.split(','));
+    w.write_record(&header).map_err(csv_err)?;
+    let scenario = scenario.map(|f| f.to_json().to_string());
     let last = result.trajectory.len().saturating_sub(1);
+    let mut row: Vec<String> = Vec::with_capacity(header.len());
     for (i, s) in result.trajectory.iter().enumerate() {
-        write!(
-            w,
-            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{}",
-            s.t_s,
-            s.position.east,
-            s.position.north,
-            s.heading.degrees(),
-            s.yaw_rate_cmd.rps(),
-            s.yaw_rate.rps(),
-            s.state.name(),
-        )
-        .map_err(io)?;
+        row.clear();
+        row.push(format!("{:.3}", s.t_s));
+        row.push(format!("{:.6}", s.position.east));
+        row.push(format!("{:.6}", s.position.north));
+        row.push(format!("{:.6}", s.heading.degrees()));
+        row.push(format!("{:.6}", s.yaw_rate_cmd.rps()));
+        row.push(format!("{:.6}", s.yaw_rate.rps()));
+        row.push(s.state.name.to_owned());
         if aircraft {
             let t = &s.telemetry;
             let deg =
                 |x: Option<f64>| x.map_or(String::new(), |v| format!("{:.4}", v.to_degrees()));
             let num = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.4}"));
-            write!(
-                w,
-                ",{},{},{},{},{},{},{},{}",
+            row.extend([
                 num(t.altitude_m),
                 num(t.airspeed_mps),
                 deg(t.bank_rad),
@@ -65,22 +69,23 @@ pub fn write_trajectory_csv(path: &Path, result: &FlightResult) -> Result<(), In
                 deg(t.alpha_rad),
                 deg(t.elevator_rad),
                 deg(t.rudder_rad),
-                num(t.throttle)
-            )
-            .map_err(io)?;
+                num(t.throttle),
+            ]);
         }
-        let obstacle = s.processing.map(|id| id.0.to_string()).unwrap_or_default();
-        let event = if i == last { result.outcome.name() } else { "" };
-        let heading_cmd = s
-            .heading_cmd
-            .map(|h| format!("{:.6}", h.degrees()))
-            .unwrap_or_default();
-        writeln!(
-            w,
-            ",{:.6},{:.6},{},{},{}",
-            s.target.east, s.target.north, obstacle, heading_cmd, event
-        )
-        .map_err(io)?;
+        row.push(format!("{:.6}", s.target.east));
+        row.push(format!("{:.6}", s.target.north));
+        row.push(s.processing.map(|id| id.0.to_string()).unwrap_or_default());
+        row.push(
+            s.heading_cmd
+                .map(|h| format!("{:.6}", h.degrees()))
+                .unwrap_or_default(),
+        );
+        row.push(if i == last { result.outcome.name() } else { "" }.to_owned());
+        row.push(match (&scenario, i) {
+            (Some(text), 0) => text.clone(),
+            _ => String::new(),
+        });
+        w.write_record(&row).map_err(csv_err)?;
     }
     w.flush().map_err(io)
 }
@@ -94,13 +99,14 @@ pub struct TrajectoryFile {
     pub transitions: Vec<TransitionRecord>,
     /// The `event` of the last row, if any (`reached`, `collided`, `timeout`).
     pub outcome: Option<String>,
+    /// The scenario recorded in the first row's `scenario` cell, if any.
+    pub scenario: Option<crate::ScenarioFile>,
 }
 
 /// Reads a trajectory CSV written by `mavguide run --trajectory`. Columns are found by name, so
 /// files with more columns (or without the extensions) read too.
 pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
-    let text = crate::csv::read_text(path)?;
-    let table = crate::csv::Table::parse(path, &text)?;
+    let table = crate::csv::Table::read(path)?;
     let bad = |line: usize, message: String| table.error(line, message);
     let col = |name: &str| table.col(name);
     let need = |name: &str| table.need(name);
@@ -113,13 +119,15 @@ pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
         need("yaw_rate_rps")?,
         need("state")?,
     );
-    let (cte, ctn, co, cev, chc) = (
+    let (cte, ctn, co, cev, chc, csc) = (
         col("target_east_m"),
         col("target_north_m"),
         col("obstacle"),
         col("event"),
         col("heading_cmd_deg"),
+        col("scenario"),
     );
+    let mut scenario = None;
     let aircraft: Vec<Option<usize>> = AIRCRAFT_COLUMNS.split(',').map(col).collect();
     let mut samples = Vec::new();
     let mut transitions: Vec<TransitionRecord> = Vec::new();
@@ -135,9 +143,14 @@ pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
         let opt = |c: Option<usize>| -> Option<f64> {
             c.and_then(|c| f.get(c)).and_then(|v| v.parse::<f64>().ok())
         };
-        let state_name = f.get(cs).copied().unwrap_or("");
-        let state = State::from_name(state_name)
+        let state_name = f.get(cs).unwrap_or("");
+        let state = mavguide_scenario::state_label(state_name)
             .ok_or_else(|| bad(n, format!("unknown state `{state_name}`")))?;
+        if let Some(text) = csc.and_then(|c| f.get(c)).filter(|t| !t.is_empty()) {
+            let value: serde_json::Value = serde_json::from_str(text)
+                .map_err(|e| bad(n, format!("the `scenario` cell is not JSON: {e}")))?;
+            scenario = Some(crate::ScenarioFile::from_json(&value, path)?);
+        }
         let position = Vec2::new(num(ce, "east_m")?, num(cn, "north_m")?);
         let heading = Heading::from_degrees(num(ch, "heading_deg")?);
         let t_s = num(ct, "t_s")?;
@@ -167,7 +180,7 @@ pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
             });
         }
         if let Some(e) = cev.and_then(|c| f.get(c)).filter(|e| !e.is_empty()) {
-            outcome = Some((*e).to_owned());
+            outcome = Some(e.to_owned());
         }
         samples.push(Sample {
             t_s,
@@ -192,5 +205,6 @@ pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
         samples,
         transitions,
         outcome,
+        scenario,
     })
 }

@@ -2,7 +2,7 @@
 //! trim, the heading-rate step response, the turn capability (thesis formula of Fig. 4.2.1 and
 //! the rate the simulated aircraft sustains), and the open-loop modes.
 
-use mavguide_core::{Heading, Vec2};
+use mavguide_core::{Heading, TurnCapability, Vec2};
 use mavguide_vehicle::Pose;
 use serde::Serialize;
 
@@ -359,6 +359,48 @@ pub fn turn_capability_with(
         });
     }
     Ok(rows)
+}
+
+/// How the closed-loop aircraft turns at its speed set-point, as guidance needs to know it:
+/// the usable yaw rate is the largest heading rate it sustains by the default
+/// [`SustainCriterion`] (2.1 rad/s at 10 m/s for the thesis MAV), the lag the time its course
+/// rate takes to reach 1 - 1/e of a step to that rate (a first-order fit of the response).
+/// Costs some tens of milliseconds: compute it once per set of parameters.
+pub fn guidance_turn_capability(params: &MavParams) -> Result<TurnCapability, Mav6DofError> {
+    let speed = params.autopilot.speed_mps;
+    Model::new(*params)?;
+    let usable = sustained_turn_rate(params, speed, &SustainCriterion::default());
+    if usable.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return Err(Mav6DofError::Argument {
+            name: "autopilot.speed_mps",
+            value: speed,
+            requirement: "a speed at which the aircraft can sustain a turn",
+        });
+    }
+    let pose = Pose {
+        position: Vec2::new(0.0, 0.0),
+        heading: Heading::NORTH,
+    };
+    let mut mav = Mav6Dof::trimmed(*params, pose)?;
+    mav.set_command(usable);
+    let h = params.integrator.step_s;
+    let target = (1.0 - (-1.0f64).exp()) * usable;
+    let mut rise = Rise::default();
+    let steps = (2.0 / h).round() as u64;
+    for k in 0..=steps {
+        if k > 0 {
+            mav.step(h);
+        }
+        rise.feed(k as f64 * h, mav.course_rate_rps() - target);
+        if rise.at.is_some() {
+            break;
+        }
+    }
+    Ok(TurnCapability {
+        speed_mps: speed,
+        usable_yaw_rate_rps: usable,
+        yaw_lag_s: rise.at.unwrap_or(2.0),
+    })
 }
 
 /// (n_max, ψ̇_max, R_min) of the thesis's coordinated-turn formula with ½ρu².

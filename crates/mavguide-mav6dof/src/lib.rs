@@ -37,7 +37,8 @@ pub mod trim;
 
 pub use aircraft::{Mav6Dof, Mav6DofError};
 pub use analysis::{
-    modes, step_response, trim_level, turn_capability, Mode, StepReport, TrimReport, TurnRow,
+    guidance_turn_capability, modes, step_response, trim_level, turn_capability, Mode, StepReport,
+    TrimReport, TurnRow,
 };
 pub use model::Model;
 pub use params::{MavParams, ParamError};

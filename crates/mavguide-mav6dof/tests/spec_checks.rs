@@ -344,3 +344,20 @@ fn deterministic() {
     };
     assert_eq!(fly().to_array(), fly().to_array());
 }
+
+/// Guidance plans with the turn the closed-loop aircraft really sustains, not a constant.
+#[test]
+fn guidance_turn_capability_is_the_sustained_rate_and_a_short_lag() {
+    let cap = mavguide_mav6dof::guidance_turn_capability(&MavParams::default()).unwrap();
+    assert_eq!(cap.speed_mps, 10.0);
+    assert!((cap.usable_yaw_rate_rps - 2.125).abs() < 0.02, "{cap:?}");
+    assert!(cap.yaw_lag_s > 0.01 && cap.yaw_lag_s < 0.3, "{cap:?}");
+    let mut slow = MavParams::default();
+    slow.autopilot.speed_mps = 8.0;
+    let slow = mavguide_mav6dof::guidance_turn_capability(&slow).unwrap();
+    assert_eq!(slow.speed_mps, 8.0);
+    assert!(
+        slow.usable_yaw_rate_rps < cap.usable_yaw_rate_rps,
+        "{slow:?}"
+    );
+}

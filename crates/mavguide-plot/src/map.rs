@@ -353,12 +353,12 @@ pub(crate) fn flight_scene(
             },
             Style::fill(Rgb::BLACK),
         ));
-        let mut t = Text::new(lx, ly, tr.to.number().to_string(), size, Anchor::Middle);
+        let mut t = Text::new(lx, ly, tr.to.number.to_string(), size, Anchor::Middle);
         t.halo = true;
         labels.push(Node::text(
             Attrs::class("state-label")
-                .data("state", tr.to.name())
-                .data("from", tr.from.map(State::name).unwrap_or(""))
+                .data("state", tr.to.name)
+                .data("from", tr.from.map(|s| s.name).unwrap_or(""))
                 .data("t", format!("{:.3}", tr.t_s))
                 .data("east", fmt_m(tr.position.east))
                 .data("north", fmt_m(tr.position.north)),

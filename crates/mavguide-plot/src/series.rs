@@ -96,7 +96,7 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
         y_step: None,
         named: None,
     });
-    let mut state = series("state", MAIN, col(s, |x| Some(x.state.number() as f64)));
+    let mut state = series("state", MAIN, col(s, |x| Some(f64::from(x.state.number))));
     state.step = true;
     out.push(Panel {
         id: "panel-state".into(),

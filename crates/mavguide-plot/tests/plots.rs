@@ -4,10 +4,10 @@ use mavguide_core::{Heading, ObstacleId, State, ThesisParams, Vec2, YawRate};
 use mavguide_plot::{
     batch_map, map_flight, time_series, BatchRunView, FlightView, Format, PlotError, PlotOptions,
 };
+use mavguide_scenario::{fly, GuidanceConfig, Scenario, VehicleConfig};
 use mavguide_sensors::SensorConfig;
 use mavguide_sim::{
-    fly, Collision, FlightResult, Guidance, Outcome, Sample, Scenario, SimConfig, TargetTrack,
-    TransitionRecord, VehicleModel,
+    Collision, FlightResult, Outcome, Sample, SimConfig, TargetTrack, TransitionRecord,
 };
 use mavguide_vehicle::{KinematicParams, Pose, Telemetry};
 use mavguide_world::{BuildOptions, MapFeature, MapGeometry, World};
@@ -54,7 +54,7 @@ fn sample(t: f64, p: Vec2, state: State, telemetry: Telemetry) -> Sample {
         heading: Heading::from_degrees(10.0 * t),
         yaw_rate_cmd: YawRate::from_rps(0.3),
         yaw_rate: YawRate::from_rps(0.2),
-        state,
+        state: state.label(),
         processing: None,
         heading_cmd: None,
         target: v(0.0, 100.0),
@@ -85,21 +85,21 @@ fn hand_flight(telemetry: Telemetry) -> Hand {
         TransitionRecord {
             t_s: 0.0,
             from: None,
-            to: State::Straight,
+            to: State::Straight.label(),
             position: samples[0].position,
             heading: samples[0].heading,
         },
         TransitionRecord {
             t_s: 11.0,
-            from: Some(State::Straight),
-            to: State::MaxTurn,
+            from: Some(State::Straight.label()),
+            to: State::MaxTurn.label(),
             position: samples[11].position,
             heading: samples[11].heading,
         },
         TransitionRecord {
             t_s: 22.0,
-            from: Some(State::MaxTurn),
-            to: State::HoldAlongObs,
+            from: Some(State::MaxTurn.label()),
+            to: State::HoldAlongObs.label(),
             position: samples[22].position,
             heading: samples[22].heading,
         },
@@ -621,12 +621,9 @@ fn single_building() -> (World, FlightResult, TargetTrack) {
             heading: Heading::NORTH,
         },
         target: target.clone(),
-        sensor: SensorConfig {
-            range_m: 20.0,
-            ..SensorConfig::default()
-        },
-        guidance: Guidance::Thesis(ThesisParams::default()),
-        vehicle: VehicleModel::Kinematic(KinematicParams::default()),
+        sensor: SensorConfig::default(),
+        guidance: GuidanceConfig::Thesis(ThesisParams::default()),
+        vehicle: VehicleConfig::Kinematic(KinematicParams::default()),
         sim: SimConfig {
             record_trajectory: true,
             ..SimConfig::default()
@@ -656,7 +653,7 @@ fn figure_3_4_6_from_a_real_flight() {
     let expected: Vec<String> = result
         .transitions
         .iter()
-        .map(|t| t.to.number().to_string())
+        .map(|t| t.to.number.to_string())
         .collect();
     assert_eq!(labels, expected);
     // The trajectory path is decimated but still follows the flight.
@@ -697,8 +694,8 @@ fn figure_3_4_6_from_a_real_flight() {
                 },
                 target: TargetTrack::Fixed(tgt),
                 sensor: SensorConfig::default(),
-                guidance: Guidance::Thesis(ThesisParams::default()),
-                vehicle: VehicleModel::Kinematic(KinematicParams::default()),
+                guidance: GuidanceConfig::Thesis(ThesisParams::default()),
+                vehicle: VehicleConfig::Kinematic(KinematicParams::default()),
                 sim: SimConfig {
                     record_trajectory: true,
                     ..SimConfig::default()

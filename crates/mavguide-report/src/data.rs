@@ -87,7 +87,7 @@ fn trace(samples: &[Sample]) -> Value {
         "n": col(&|s| mm(s.position.north)),
         "h": col(&|s| round(s.heading.degrees(), 2)),
         "y": col(&|s| round(s.yaw_rate_cmd.deg_per_s(), 2)),
-        "s": col(&|s| json!(s.state.number())),
+        "s": col(&|s| json!(s.state.number)),
         "p": col(&|s| json!(s.processing.map_or(-1, |id| i64::from(id.0)))),
         "te": col(&|s| mm(s.target.east)),
         "tn": col(&|s| mm(s.target.north)),
@@ -114,8 +114,8 @@ fn transitions(ts: &[TransitionRecord]) -> Value {
             .map(|t| {
                 json!({
                     "t_s": round(t.t_s, 6),
-                    "from": t.from.map(State::name),
-                    "to": t.to.name(),
+                    "from": t.from.map(|s| s.name),
+                    "to": t.to.name,
                     "east": mm(t.position.east),
                     "north": mm(t.position.north),
                 })

@@ -36,6 +36,10 @@ pub use data::decimation_indices;
 /// samples around state changes).
 pub const MAX_SAMPLES: usize = 20_000;
 
+/// A batch report embeds full trajectories (for its time slider) of the first run and of at
+/// most this many failed runs: more would make the page heavy.
+pub const EMBEDDED_FAILED_RUNS: usize = 12;
+
 /// The id of the `<script type="application/json">` element holding the report's data.
 pub const DATA_ELEMENT_ID: &str = "report-data";
 
@@ -82,7 +86,7 @@ impl<'a> BatchView<'a> {
         Self {
             batch,
             title: title.into(),
-            sensor_range_m: 20.0,
+            sensor_range_m: mavguide_core::RaySensorSpec::default().range_m,
             trajectories: Vec::new(),
         }
     }

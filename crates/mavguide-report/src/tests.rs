@@ -1,7 +1,7 @@
 use super::*;
 use mavguide_core::Vec2;
 use mavguide_experiments::{perimeter, run_batch};
-use mavguide_sim::{fly, Scenario};
+use mavguide_scenario::{fly, Scenario};
 use mavguide_world::Bounds;
 use serde_json::Value;
 use std::path::Path;
@@ -26,7 +26,7 @@ fn run_html(world: &World, scenario: &Scenario, result: &FlightResult, title: &s
         &RunView {
             result,
             target: &scenario.target,
-            sensor_range_m: scenario.sensor.range_m,
+            sensor_range_m: scenario.sensor.range_m(),
             title: title.into(),
         },
     )
@@ -93,7 +93,7 @@ fn run_report_embeds_the_flight() {
     assert_eq!(ts[0]["to"], "STRAIGHT");
     assert!(ts.iter().any(|t| t["to"] == "HEAD_TO_CORNER"));
     for t in &result.transitions {
-        assert_eq!(trace_state_at(&data, trace, t.t_s), t.to.name());
+        assert_eq!(trace_state_at(&data, trace, t.t_s), t.to.name);
     }
     // Some sample processes a wall, by its index in "walls".
     let walls = world.obstacles().len() as i64;
@@ -205,9 +205,9 @@ fn long_trajectories_are_decimated_keeping_every_transition() {
         "{kept} of {n} kept"
     );
     for t in &result.transitions {
-        assert_eq!(trace_state_at(&data, trace, t.t_s), t.to.name());
+        assert_eq!(trace_state_at(&data, trace, t.t_s), t.to.name);
         if let Some(from) = t.from {
-            assert_eq!(trace_state_at(&data, trace, t.t_s - 1e-4), from.name());
+            assert_eq!(trace_state_at(&data, trace, t.t_s - 1e-4), from.name);
         }
     }
     let last = trace["t"].as_array().unwrap().last().unwrap().as_f64();

@@ -1,49 +1,88 @@
-//! The two range-limited sensors of thesis section 3.2, answered from a [`World`]'s spatial
-//! index: one looks along the heading (the direct path), one along the line of sight to the
-//! target. Each reports the closest obstacle its ray meets within the detection range.
+//! The sensors, answered from a [`World`]'s spatial index:
 //!
-//! Queries never scan every obstacle: the index yields the walls near the aircraft and
-//! [`mavguide_core::closest_on_ray`] picks the reported one, the same rule the thesis's
-//! `get_dist_array.m` applies to its whole `Obstacles` matrix (tested hit for hit below).
+//! * [`RangeSensors`]: the thesis's two range-limited rays of section 3.2, one along the
+//!   heading (the direct path), one along the line of sight to the target, each reporting the
+//!   closest wall segment it meets (an idealised sensor: a real one reports distances, not
+//!   segments).
+//! * [`ScanSensor`]: a fan of rays over a field of view, each reporting the distance to the
+//!   first wall it meets, as a scanning lidar does (see `docs/enhanced-guidance.md` for the
+//!   real sensor its defaults stand for).
+//!
+//! Queries never scan every obstacle: the index yields the walls near the aircraft, and each
+//! is tested only against the rays that can meet it. Both are tested hit for hit against a
+//! brute-force scan of every wall (`tests/parity.rs`). [`Sensors`] is either, as a flight uses
+//! it: it owns the scan's buffer, so sensing allocates nothing per step.
 #![deny(missing_docs)]
 
-use mavguide_core::{closest_on_ray, Heading, Observation, SensorModel, Vec2};
+mod scan;
+
+pub use mavguide_core::{RaySensorSpec, ScanGeometry};
+pub use scan::{brute_force_scan, ScanSensor};
+
+use mavguide_core::{closest_on_ray, Heading, Observation, Scan, Sensing, SensorKind, Vec2};
 use mavguide_world::World;
 
-/// What the sensors can see and how they measure.
+/// The scan a flight carries unless told otherwise: a small forward-looking scanning lidar
+/// (the class of LightWare's SF45/B, 59 g: 50 m range, 5,000 returns a second over up to
+/// 320 deg), set to a 240 deg field of view (120 deg either side of the nose) and 49 rays 5 deg apart, which at one scan
+/// per 10 ms step is 4,900 returns a second, and derated to 30 m for dark walls met at grazing
+/// angles. `docs/enhanced-guidance.md` says why these numbers.
+pub const DEFAULT_SCAN: ScanGeometry = ScanGeometry {
+    fov: mavguide_core::Angle::from_radians(240.0 * core::f64::consts::PI / 180.0),
+    rays: 49,
+    range_m: 30.0,
+};
+
+/// Which sensor a flight carries, and its settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SensorConfig {
-    /// Detection range, metres (thesis: 20 m; 15 m over Harvard Square).
-    pub range_m: f64,
-    /// Distance and ray-hit model.
-    pub model: SensorModel,
+pub enum SensorConfig {
+    /// The thesis's two rays.
+    Rays(RaySensorSpec),
+    /// A range scan.
+    Scan(ScanGeometry),
 }
 
 impl Default for SensorConfig {
+    /// The thesis's two rays.
     fn default() -> Self {
-        Self {
-            range_m: 20.0,
-            model: SensorModel::Thesis,
+        SensorConfig::Rays(RaySensorSpec::default())
+    }
+}
+
+impl SensorConfig {
+    /// Which kind it is.
+    pub fn kind(&self) -> SensorKind {
+        match self {
+            SensorConfig::Rays(_) => SensorKind::Rays,
+            SensorConfig::Scan(_) => SensorKind::Scan,
+        }
+    }
+
+    /// How far it sees, metres.
+    pub fn range_m(&self) -> f64 {
+        match self {
+            SensorConfig::Rays(r) => r.range_m,
+            SensorConfig::Scan(s) => s.range_m,
         }
     }
 }
 
-/// Both sensors over one world.
+/// The thesis's two sensors over one world.
 #[derive(Clone, Copy, Debug)]
 pub struct RangeSensors<'w> {
     world: &'w World,
-    config: SensorConfig,
+    spec: RaySensorSpec,
 }
 
 impl<'w> RangeSensors<'w> {
     /// Sensors over `world`.
-    pub fn new(world: &'w World, config: SensorConfig) -> Self {
-        Self { world, config }
+    pub fn new(world: &'w World, spec: RaySensorSpec) -> Self {
+        Self { world, spec }
     }
 
-    /// The configuration in use.
-    pub fn config(&self) -> SensorConfig {
-        self.config
+    /// The settings in use.
+    pub fn spec(&self) -> RaySensorSpec {
+        self.spec
     }
 
     /// One step's sensing from `position` with `heading`, the target being at `target`.
@@ -61,7 +100,7 @@ impl<'w> RangeSensors<'w> {
         position: Vec2,
         bearing: Heading,
     ) -> Option<mavguide_core::Detection> {
-        let SensorConfig { range_m, model } = self.config;
+        let RaySensorSpec { range_m, model } = self.spec;
         closest_on_ray(
             self.world.candidates_within(position, range_m),
             position,
@@ -69,5 +108,43 @@ impl<'w> RangeSensors<'w> {
             range_m,
             model,
         )
+    }
+}
+
+/// A flight's sensor, ready to be asked every step.
+#[derive(Clone, Debug)]
+pub enum Sensors<'w> {
+    /// The thesis's two rays.
+    Rays(RangeSensors<'w>),
+    /// A scan, with the buffer its returns are written to.
+    Scan(ScanSensor<'w>, Vec<f64>),
+}
+
+impl<'w> Sensors<'w> {
+    /// The sensor `config` over `world`. A scan's geometry must be valid
+    /// ([`ScanGeometry::is_valid`]); an invalid one is clamped to one ray.
+    pub fn new(world: &'w World, config: &SensorConfig) -> Self {
+        match config {
+            SensorConfig::Rays(spec) => Sensors::Rays(RangeSensors::new(world, *spec)),
+            SensorConfig::Scan(geometry) => {
+                let sensor = ScanSensor::new(world, *geometry);
+                let rays = sensor.geometry().rays as usize;
+                Sensors::Scan(sensor, vec![f64::INFINITY; rays])
+            }
+        }
+    }
+
+    /// One step's sensing from `position` with `heading`, the target being at `target`.
+    pub fn sense(&mut self, position: Vec2, heading: Heading, target: Vec2) -> Sensing<'_> {
+        match self {
+            Sensors::Rays(r) => Sensing::Rays(r.observe(position, heading, target)),
+            Sensors::Scan(s, buf) => {
+                s.scan_into(position, heading, buf);
+                Sensing::Scan(Scan {
+                    geometry: s.geometry(),
+                    ranges_m: buf,
+                })
+            }
+        }
     }
 }

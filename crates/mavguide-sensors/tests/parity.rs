@@ -1,7 +1,8 @@
 //! The indexed sensors against a brute-force scan of every obstacle, hit for hit.
 
 use mavguide_core::{closest_on_ray, Heading, ObstacleId, SensorModel, Vec2};
-use mavguide_sensors::{RangeSensors, SensorConfig};
+use mavguide_core::{Angle, ScanGeometry};
+use mavguide_sensors::{brute_force_scan, RangeSensors, RaySensorSpec, ScanSensor};
 use mavguide_world::{BuildOptions, MapFeature, MapGeometry, World};
 
 /// A deterministic city of 15 x 15 square blocks, 30 m wide on a 50 m pitch, split into 10 m
@@ -56,7 +57,7 @@ fn indexed_sensors_match_a_scan_of_every_obstacle() {
         for range in [10.0, 20.0, 35.0] {
             let sensors = RangeSensors::new(
                 &world,
-                SensorConfig {
+                RaySensorSpec {
                     range_m: range,
                     model,
                 },
@@ -78,4 +79,69 @@ fn indexed_sensors_match_a_scan_of_every_obstacle() {
         hits > 1000,
         "the queries should hit walls often, got {hits}"
     );
+}
+
+#[test]
+fn indexed_scan_matches_every_ray_against_every_wall() {
+    let world = city();
+    let mut rng = Lcg(11);
+    let mut hits = 0usize;
+    for (fov_deg, rays, range) in [
+        (240.0, 49u16, 30.0),
+        (360.0, 72, 25.0),
+        (90.0, 31, 40.0),
+        (1.0, 1, 20.0),
+        (359.0, 360, 15.0),
+    ] {
+        let geometry = ScanGeometry {
+            fov: Angle::from_degrees(fov_deg),
+            rays,
+            range_m: range,
+        };
+        let sensor = ScanSensor::new(&world, geometry);
+        let mut ranges = vec![0.0; rays as usize];
+        for _ in 0..150 {
+            let p = Vec2::new(rng.next() * 760.0 - 5.0, rng.next() * 760.0 - 5.0);
+            let h = Heading::from_radians(rng.next() * 6.4 - 3.2);
+            sensor.scan_into(p, h, &mut ranges);
+            let reference = brute_force_scan(&world, geometry, p, h);
+            assert_eq!(ranges, reference, "at {p:?} heading {h:?} fov {fov_deg}");
+            hits += ranges.iter().filter(|r| r.is_finite()).count();
+        }
+    }
+    assert!(hits > 2000, "the scans should hit walls often, got {hits}");
+}
+
+#[test]
+fn a_scan_reports_the_distance_to_the_first_wall_along_each_ray() {
+    // One wall across the heading, 10 m north, from 10 m west to 10 m east.
+    let wall = MapFeature {
+        index: 0,
+        part: 0,
+        geometry: MapGeometry::LineString(vec![Vec2::new(-10.0, 10.0), Vec2::new(10.0, 10.0)]),
+    };
+    let world = World::build(vec![wall], &BuildOptions::default())
+        .unwrap()
+        .0;
+    let geometry = ScanGeometry {
+        fov: Angle::from_degrees(180.0),
+        rays: 5,
+        range_m: 30.0,
+    };
+    let mut r = vec![0.0; 5];
+    ScanSensor::new(&world, geometry).scan_into(Vec2::new(0.0, 0.0), Heading::NORTH, &mut r);
+    // Rays at -90, -45, 0, 45, 90 deg: the side rays run parallel to the wall, the diagonal
+    // ones meet it at its ends (10 * sqrt 2), the middle one straight ahead.
+    assert_eq!(r[0], f64::INFINITY);
+    assert!((r[1] - 10.0 * 2f64.sqrt()).abs() < 1e-9, "{r:?}");
+    assert!((r[2] - 10.0).abs() < 1e-12, "{r:?}");
+    assert!((r[3] - 10.0 * 2f64.sqrt()).abs() < 1e-9, "{r:?}");
+    assert_eq!(r[4], f64::INFINITY);
+    // Out of range: nothing.
+    let short = ScanGeometry {
+        range_m: 9.0,
+        ..geometry
+    };
+    ScanSensor::new(&world, short).scan_into(Vec2::new(0.0, 0.0), Heading::NORTH, &mut r);
+    assert!(r.iter().all(|x| x.is_infinite()), "{r:?}");
 }

@@ -1,12 +1,14 @@
 //! The fixed-step simulation of one flight: target track, sensing, guidance, vehicle, then the
 //! collision and capture checks, and the metrics of DESIGN.md's `run --json`.
 //!
+//! It flies any [`Vehicle`] with any [`Guidance`]: which ones, and how they are made from a
+//! scenario, is decided one layer up (`mavguide-scenario`).
+//!
 //! Only this crate knows the step order. One step at time `t`:
 //! 1. the target's position at `t` (`get_t_ang.m`: linear between track points, held before and
 //!    after);
 //! 2. the sensors observe from the vehicle's pose;
-//! 3. the automaton executes once (transitions, else the active state's `during` action) and
-//!    gives a yaw-rate command;
+//! 3. the guidance executes once and gives a yaw-rate command;
 //! 4. the vehicle advances by `dt` with that command held;
 //! 5. the swept segment of the step is checked against every wall near it (a collision is a wall
 //!    crossed or passed closer than the collision radius, half the 0.28 m wingspan), then against
@@ -19,33 +21,19 @@ pub use target::TargetTrack;
 
 use mavguide_core::geometry::point_segment_distance;
 use mavguide_core::{
-    Automaton, GuidanceInput, GuidanceOutput, Heading, ObstacleId, SensorModel, State,
-    ThesisParams, Vec2, YawRate,
+    Guidance, GuidanceInput, GuidanceOutput, Heading, ObstacleId, ScanGeometry, Sensing,
+    StateLabel, Vec2, YawRate,
 };
-use mavguide_mav6dof::{Mav6Dof, MavParams};
-use mavguide_sensors::{RangeSensors, SensorConfig};
-use mavguide_vehicle::{Kinematic, KinematicParams, Pose, Telemetry, Vehicle};
+use mavguide_sensors::{SensorConfig, Sensors};
+use mavguide_vehicle::{Pose, Telemetry, Vehicle};
 use mavguide_world::World;
 
 /// Below this closest approach, a step looks for nearer walls with a bounded R-tree query.
 const CLEARANCE_QUERY_MAX_M: f64 = 50.0;
 
-/// Which guidance flies the aircraft.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Guidance {
-    /// The thesis's automaton with these parameters.
-    Thesis(ThesisParams),
-}
-
-/// Which aircraft model is flown.
-#[derive(Clone, Debug, PartialEq)]
-pub enum VehicleModel {
-    /// Constant speed, first-order yaw-rate lag.
-    Kinematic(KinematicParams),
-    /// The thesis's nonlinear 6-DOF MAV with its inner loops (Appendix A.1, section 4), started
-    /// trimmed in level flight at its speed and altitude set-points.
-    Mav6dof(Box<MavParams>),
-}
+/// The most steps one flight may take (`max_time_s / dt_s`): a bound on its run time, however
+/// the scenario is written (at about a microsecond a step, some seconds).
+pub const MAX_STEPS: u64 = 20_000_000;
 
 /// Time step, limits and the judging radii.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -74,19 +62,13 @@ impl Default for SimConfig {
     }
 }
 
-/// Everything one flight needs besides the map.
+/// What a flight needs besides the map, the vehicle and the guidance.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Scenario {
-    /// Start pose.
-    pub start: Pose,
+pub struct FlightSetup {
     /// Where the target is over time.
     pub target: TargetTrack,
-    /// The two sensors.
+    /// The sensor.
     pub sensor: SensorConfig,
-    /// The guidance.
-    pub guidance: Guidance,
-    /// The aircraft.
-    pub vehicle: VehicleModel,
     /// Stepping and judging.
     pub sim: SimConfig,
 }
@@ -124,15 +106,15 @@ pub struct Collision {
     pub obstacle: ObstacleId,
 }
 
-/// One change of the automaton's state.
+/// One change of the guidance's state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TransitionRecord {
     /// Time, seconds.
     pub t_s: f64,
     /// State left (`None` at start-up).
-    pub from: Option<State>,
+    pub from: Option<StateLabel>,
     /// State entered.
-    pub to: State,
+    pub to: StateLabel,
     /// Where the aircraft was.
     pub position: Vec2,
     /// Its heading then.
@@ -152,8 +134,8 @@ pub struct Sample {
     pub yaw_rate_cmd: YawRate,
     /// The vehicle's heading rate.
     pub yaw_rate: YawRate,
-    /// The automaton's state after this step.
-    pub state: State,
+    /// The guidance's state after this step.
+    pub state: StateLabel,
     /// The obstacle the automaton is processing.
     pub processing: Option<ObstacleId>,
     /// The heading the automaton steers toward (see `GuidanceOutput::heading_cmd`).
@@ -183,6 +165,110 @@ pub struct FlightResult {
     pub transitions: Vec<TransitionRecord>,
     /// Every step, when [`SimConfig::record_trajectory`] is set.
     pub trajectory: Vec<Sample>,
+    /// With a scan sensor and the trajectory recorded: every step's scan.
+    pub scans: Option<ScanLog>,
+    /// When the guidance's bounded memory first filled up, if it did, s.
+    pub memory_full_at_s: Option<f64>,
+}
+
+/// The scans of a recorded flight: `ranges_m[k * rays + i]` is ray `i` at trajectory sample `k`
+/// (single precision: they are for display).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScanLog {
+    /// The sensor's shape.
+    pub geometry: ScanGeometry,
+    /// Ranges, metres, infinite for no return.
+    pub ranges_m: Vec<f32>,
+}
+
+impl ScanLog {
+    /// The ranges of trajectory sample `k`.
+    pub fn at(&self, k: usize) -> &[f32] {
+        let n = self.geometry.rays as usize;
+        self.ranges_m.get(k * n..(k + 1) * n).unwrap_or(&[])
+    }
+}
+
+impl FlightResult {
+    /// A flight rebuilt from its recorded samples (a trajectory file read back), judged and
+    /// measured as [`fly`] measures: path length along the samples, closest approach at every
+    /// sample and along every step within the collision radius, the collision (for a collided
+    /// flight) at the closest wall to the last step. No scans: a file does not hold them.
+    pub fn from_recording(
+        world: &World,
+        samples: Vec<Sample>,
+        transitions: Vec<TransitionRecord>,
+        outcome: Outcome,
+        collision_radius_m: f64,
+    ) -> FlightResult {
+        let mut path_length_m = 0.0;
+        let mut min_clearance_m = f64::INFINITY;
+        let mut min_target_distance_m = f64::INFINITY;
+        for (k, s) in samples.iter().enumerate() {
+            if let Some((_, d)) = world.nearest_wall(s.position) {
+                min_clearance_m = min_clearance_m.min(d);
+            }
+            min_target_distance_m = min_target_distance_m.min(s.position.distance(s.target));
+            if k > 0 {
+                let p0 = samples[k - 1].position;
+                path_length_m += p0.distance(s.position);
+                if let Some((_, d)) =
+                    world.closest_wall_to_segment(p0, s.position, collision_radius_m)
+                {
+                    min_clearance_m = min_clearance_m.min(d);
+                }
+                min_target_distance_m =
+                    min_target_distance_m.min(point_segment_distance(s.target, p0, s.position));
+            }
+        }
+        let (first, last) = match (samples.first(), samples.last()) {
+            (Some(f), Some(l)) => (*f, *l),
+            _ => {
+                return FlightResult {
+                    outcome,
+                    time_s: 0.0,
+                    path_length_m,
+                    min_clearance_m,
+                    min_target_distance_m,
+                    collision: None,
+                    transitions,
+                    trajectory: samples,
+                    scans: None,
+                    memory_full_at_s: None,
+                }
+            }
+        };
+        let before_last = samples.len().checked_sub(2).map_or(last, |i| samples[i]);
+        let collision = (outcome == Outcome::Collided).then(|| Collision {
+            t_s: last.t_s,
+            position: last.position,
+            obstacle: world
+                .closest_wall_to_segment(before_last.position, last.position, collision_radius_m)
+                .or_else(|| world.nearest_wall(last.position))
+                .map_or(ObstacleId(0), |(id, _)| id),
+        });
+        FlightResult {
+            outcome,
+            time_s: last.t_s - first.t_s,
+            path_length_m,
+            min_clearance_m,
+            min_target_distance_m,
+            collision,
+            transitions,
+            trajectory: samples,
+            scans: None,
+            memory_full_at_s: None,
+        }
+    }
+}
+
+impl Outcome {
+    /// The outcome called `name` (DESIGN.md's names).
+    pub fn from_name(name: &str) -> Option<Outcome> {
+        [Outcome::Reached, Outcome::Collided, Outcome::Timeout]
+            .into_iter()
+            .find(|o| o.name() == name)
+    }
 }
 
 /// A scenario that cannot be flown on its map.
@@ -209,61 +295,50 @@ fn err(field: &'static str, problem: impl Into<String>) -> ScenarioError {
     }
 }
 
-/// Checks that `scenario` makes sense on `world`: finite, positive settings; start and target in
-/// free space, clear of every wall.
-pub fn validate(world: &World, scenario: &Scenario) -> Result<(), ScenarioError> {
-    let s = scenario;
-    let positive = |field, v: f64| {
-        if v.is_finite() && v > 0.0 {
-            Ok(())
-        } else {
-            Err(err(
-                field,
-                format!("must be a positive finite number, got {v}"),
-            ))
-        }
-    };
+/// Checks that `setup`, started at `start`, makes sense on `world`: finite, positive settings,
+/// a bounded number of steps, a valid sensor; start and target in free space, clear of every
+/// wall.
+pub fn validate(world: &World, start: &Pose, setup: &FlightSetup) -> Result<(), ScenarioError> {
+    let s = setup;
     positive("sim.dt_s", s.sim.dt_s)?;
     positive("sim.max_time_s", s.sim.max_time_s)?;
     positive("sim.capture_radius_m", s.sim.capture_radius_m)?;
-    positive("sensor.range_m", s.sensor.range_m)?;
     if !(s.sim.collision_radius_m.is_finite() && s.sim.collision_radius_m >= 0.0) {
         return Err(err("sim.collision_radius_m", "must be finite and >= 0"));
     }
-    match &s.vehicle {
-        VehicleModel::Kinematic(k) => {
-            positive("vehicle.speed_mps", k.speed_mps)?;
-            positive("vehicle.max_yaw_rate_rps", k.max_yaw_rate_rps)?;
-            if !(k.yaw_time_constant_s.is_finite() && k.yaw_time_constant_s >= 0.0) {
+    let steps = s.sim.max_time_s / s.sim.dt_s;
+    if steps > MAX_STEPS as f64 {
+        return Err(err(
+            "sim.dt_s",
+            format!(
+                "max_time_s / dt_s = {steps:.3e} steps, more than the limit of {MAX_STEPS}: use a larger step or a shorter flight"
+            ),
+        ));
+    }
+    match &s.sensor {
+        SensorConfig::Rays(r) => positive("sensor.range_m", r.range_m)?,
+        SensorConfig::Scan(g) => {
+            positive("sensor.range_m", g.range_m)?;
+            if !g.is_valid() {
                 return Err(err(
-                    "vehicle.yaw_time_constant_s",
-                    "must be finite and >= 0",
+                    "sensor",
+                    format!(
+                        "a scan needs a field of view in (0, 360] deg and 1 to {} rays, got {:.3} deg and {} rays",
+                        ScanGeometry::MAX_RAYS,
+                        g.fov.degrees(),
+                        g.rays
+                    ),
                 ));
             }
         }
-        VehicleModel::Mav6dof(p) => {
-            p.validate()
-                .map_err(|e| err("vehicle", format!("6-DOF parameters: {e}")))?;
-        }
     }
-    let Guidance::Thesis(p) = &s.guidance;
-    let mut p = *p;
-    for name in ThesisParams::NAMES {
-        let v = *p.field_mut(name).expect("listed name");
-        if !v.is_finite() || v < 0.0 {
-            return Err(err(
-                "guidance",
-                format!("{name} must be finite and >= 0, got {v}"),
-            ));
-        }
-    }
-    if !s.start.position.is_finite() || !s.start.heading.radians().is_finite() {
+    if !start.position.is_finite() || !start.heading.radians().is_finite() {
         return Err(err("start", "position and heading must be finite"));
     }
     check_free(
         world,
         "start.position",
-        s.start.position,
+        start.position,
         s.sim.collision_radius_m,
     )?;
     for (i, p) in s.target.points().enumerate() {
@@ -274,6 +349,18 @@ pub fn validate(world: &World, scenario: &Scenario) -> Result<(), ScenarioError>
     }
     s.target.check()?;
     Ok(())
+}
+
+/// `Ok` when `v` is finite and positive, else the error naming `field`.
+pub fn positive(field: &'static str, v: f64) -> Result<(), ScenarioError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(err(
+            field,
+            format!("must be a positive finite number, got {v}"),
+        ))
+    }
 }
 
 fn check_free(
@@ -308,19 +395,6 @@ fn check_free(
     Ok(())
 }
 
-/// Flies `scenario` over `world` and judges the flight. Validates first.
-pub fn fly(world: &World, scenario: &Scenario) -> Result<FlightResult, ScenarioError> {
-    validate(world, scenario)?;
-    let mut vehicle: Box<dyn Vehicle> = match &scenario.vehicle {
-        VehicleModel::Kinematic(p) => Box::new(Kinematic::new(*p, scenario.start)),
-        VehicleModel::Mav6dof(p) => Box::new(
-            Mav6Dof::trimmed(**p, scenario.start)
-                .map_err(|e| err("vehicle", format!("cannot start the 6-DOF aircraft: {e}")))?,
-        ),
-    };
-    Ok(fly_vehicle(world, scenario, vehicle.as_mut()))
-}
-
 /// One row of the trajectory: the vehicle as it is now, the guidance's last output.
 fn sample(t_s: f64, vehicle: &dyn Vehicle, out: &GuidanceOutput, target: Vec2) -> Sample {
     let pose = vehicle.pose();
@@ -338,37 +412,56 @@ fn sample(t_s: f64, vehicle: &dyn Vehicle, out: &GuidanceOutput, target: Vec2) -
     }
 }
 
-/// Flies an already validated `scenario` with the given vehicle.
-pub fn fly_vehicle(world: &World, scenario: &Scenario, vehicle: &mut dyn Vehicle) -> FlightResult {
-    let cfg = scenario.sim;
-    let sensors = RangeSensors::new(world, scenario.sensor);
-    let Guidance::Thesis(mut params) = scenario.guidance;
-    params.detection_range_m = scenario.sensor.range_m;
-    let model: SensorModel = scenario.sensor.model;
-    let mut guidance = Automaton::with_sensor_model(params, model);
+/// Flies `vehicle` (at its start pose) with `guidance` over `world` as `setup` says, and judges
+/// the flight. `setup` should have passed [`validate`]; a guidance that reads another sensor
+/// than `setup`'s sees nothing.
+pub fn fly(
+    world: &World,
+    setup: &FlightSetup,
+    vehicle: &mut dyn Vehicle,
+    guidance: &mut dyn Guidance,
+) -> FlightResult {
+    let cfg = setup.sim;
+    let mut sensors = Sensors::new(world, &setup.sensor);
+    let mut scans = match (&setup.sensor, cfg.record_trajectory) {
+        (SensorConfig::Scan(g), true) => Some(ScanLog {
+            geometry: *g,
+            ranges_m: Vec::new(),
+        }),
+        _ => None,
+    };
+    let mut memory_full_at_s = None;
 
     let mut transitions = Vec::new();
     let mut trajectory = Vec::new();
     let mut path_length = 0.0;
     let start = vehicle.pose().position;
     let mut min_clearance = world.nearest_wall(start).map_or(f64::INFINITY, |(_, d)| d);
-    let mut min_target = start.distance(scenario.target.position_at(0.0));
+    let mut min_target = start.distance(setup.target.position_at(0.0));
     let mut collision = None;
     let mut outcome = Outcome::Timeout;
-    let max_steps = (cfg.max_time_s / cfg.dt_s).round() as u64;
+    let max_steps = ((cfg.max_time_s / cfg.dt_s).round() as u64).min(MAX_STEPS);
     let mut step: u64 = 0;
     let mut t = 0.0;
     loop {
         let pose = vehicle.pose();
-        let target = scenario.target.position_at(t);
-        let observation = sensors.observe(pose.position, pose.heading, target);
+        let target = setup.target.position_at(t);
+        let sensing = sensors.sense(pose.position, pose.heading, target);
+        if let (Some(log), Sensing::Scan(scan)) = (&mut scans, &sensing) {
+            log.ranges_m.extend(scan.ranges_m.iter().map(|&r| r as f32));
+        }
         let out = guidance.step(&GuidanceInput {
+            t_s: t,
             position: pose.position,
             heading: pose.heading,
+            yaw_rate: vehicle.yaw_rate(),
             target,
-            observation,
+            sensing,
         });
-        if let Some(tr) = out.transition {
+        if out.memory_full && memory_full_at_s.is_none() {
+            memory_full_at_s = Some(t);
+        }
+        if let Some(tr) = out.state_change {
             transitions.push(TransitionRecord {
                 t_s: t,
                 from: tr.from,
@@ -411,7 +504,7 @@ pub fn fly_vehicle(world: &World, scenario: &Scenario, vehicle: &mut dyn Vehicle
                 outcome = Outcome::Collided;
             }
         }
-        let target_now = scenario.target.position_at(t);
+        let target_now = setup.target.position_at(t);
         let miss = point_segment_distance(target_now, pose.position, p1);
         min_target = min_target.min(miss);
         if outcome == Outcome::Timeout && miss <= cfg.capture_radius_m {
@@ -419,8 +512,13 @@ pub fn fly_vehicle(world: &World, scenario: &Scenario, vehicle: &mut dyn Vehicle
         }
         if outcome != Outcome::Timeout {
             if cfg.record_trajectory {
-                // The end point, with the last step's command and state.
+                // The end point, with the last step's command and state (and scan).
                 trajectory.push(sample(t, &*vehicle, &out, target_now));
+                if let Some(log) = &mut scans {
+                    let n = log.geometry.rays as usize;
+                    let last = log.ranges_m.len().saturating_sub(n);
+                    log.ranges_m.extend_from_within(last..);
+                }
             }
             break;
         }
@@ -434,5 +532,7 @@ pub fn fly_vehicle(world: &World, scenario: &Scenario, vehicle: &mut dyn Vehicle
         collision,
         transitions,
         trajectory,
+        scans,
+        memory_full_at_s,
     }
 }

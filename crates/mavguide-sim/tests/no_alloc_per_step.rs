@@ -1,10 +1,10 @@
 //! A simulation step allocates nothing (STYLE.md, "caller-owned scratch space on hot paths"):
 //! a flight twice as long, with the same transitions, makes exactly as many allocations.
 
-use mavguide_core::{Heading, ThesisParams, Vec2};
+use mavguide_core::{Automaton, Heading, ThesisParams, Vec2};
 use mavguide_sensors::SensorConfig;
-use mavguide_sim::{fly, Guidance, Scenario, SimConfig, TargetTrack, VehicleModel};
-use mavguide_vehicle::{KinematicParams, Pose};
+use mavguide_sim::{fly, FlightSetup, SimConfig, TargetTrack};
+use mavguide_vehicle::{Kinematic, KinematicParams, Pose};
 use mavguide_world::{BuildOptions, MapFeature, MapGeometry, World};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -28,22 +28,22 @@ static GLOBAL: Counting = Counting;
 fn allocations_of(max_time_s: f64, world: &World) -> usize {
     // Flying north along a street between two long buildings, 15 m from each: the sensors
     // query the index every step, nothing is ever in the way, the target is never reached.
-    let scenario = Scenario {
-        start: Pose {
-            position: Vec2::new(0.0, 0.0),
-            heading: Heading::NORTH,
-        },
+    let start = Pose {
+        position: Vec2::new(0.0, 0.0),
+        heading: Heading::NORTH,
+    };
+    let setup = FlightSetup {
         target: TargetTrack::Fixed(Vec2::new(0.0, 5000.0)),
         sensor: SensorConfig::default(),
-        guidance: Guidance::Thesis(ThesisParams::default()),
-        vehicle: VehicleModel::Kinematic(KinematicParams::default()),
         sim: SimConfig {
             max_time_s,
             ..SimConfig::default()
         },
     };
+    let mut vehicle = Kinematic::new(KinematicParams::default(), start);
+    let mut guidance = Automaton::new(ThesisParams::default());
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let result = fly(world, &scenario).unwrap();
+    let result = fly(world, &setup, &mut vehicle, &mut guidance);
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     assert_eq!(result.transitions.len(), 1, "STRAIGHT all the way");
     after - before

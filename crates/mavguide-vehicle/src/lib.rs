@@ -13,7 +13,7 @@
 //! ```
 #![deny(missing_docs)]
 
-use mavguide_core::{Heading, Vec2, YawRate};
+use mavguide_core::{Heading, TurnCapability, Vec2, YawRate};
 
 /// Where the aircraft is and where it points.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,6 +79,18 @@ impl Default for KinematicParams {
             speed_mps: 10.0,
             yaw_time_constant_s: 0.04,
             max_yaw_rate_rps: 2.0,
+        }
+    }
+}
+
+impl KinematicParams {
+    /// How this aircraft turns: at its speed, up to its rate limit (which it holds exactly),
+    /// with its lag.
+    pub fn turn_capability(&self) -> TurnCapability {
+        TurnCapability {
+            speed_mps: self.speed_mps,
+            usable_yaw_rate_rps: self.max_yaw_rate_rps,
+            yaw_lag_s: self.yaw_time_constant_s,
         }
     }
 }

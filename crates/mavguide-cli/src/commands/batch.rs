@@ -124,9 +124,11 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
         let rows: Vec<BatchRows> = results
             .iter()
             .zip(&sweep_values)
-            .map(|(b, v)| BatchRows {
+            .zip(&templates)
+            .map(|((b, v), t)| BatchRows {
                 sweep: sweep_param.as_deref().zip(v.as_deref()),
                 batch: b,
+                scenario: Some(&t.resolved),
             })
             .collect();
         mavguide_io::write_runs_csv(out, &rows).map_err(|e| Failure::Other(e.to_string()))?;
@@ -149,20 +151,12 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
     }
     if let Some(path) = &a.report {
         let first = &results[0];
-        // Re-fly the failures (and the first run) with every step recorded, so that the report's
-        // time slider works for them. Deterministic: the same flights as in the batch.
-        let mut chosen: Vec<usize> = first
-            .runs
-            .iter()
-            .filter(|r| r.outcome != mavguide_sim::Outcome::Reached)
-            .map(|r| r.index)
-            .take(super::REPORT_FAILED_TRAJECTORIES)
-            .collect();
-        if let Some(r) = first.runs.first() {
-            if !chosen.contains(&r.index) {
-                chosen.insert(0, r.index);
-            }
-        }
+        // Re-fly the first run and the first failures with every step recorded, so that the
+        // report's time slider works for them: the same flights as in the batch.
+        let chosen = mavguide_experiments::first_and_failures(
+            &first.runs,
+            mavguide_report::EMBEDDED_FAILED_RUNS,
+        );
         let template = &templates[0].scenario;
         let mut flown = Vec::new();
         for r in first.runs.iter().filter(|r| chosen.contains(&r.index)) {
@@ -179,7 +173,7 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
             first,
             format!("mavguide batch: {}", map_path.display()),
         );
-        view.sensor_range_m = template.sensor.range_m;
+        view.sensor_range_m = template.sensor.range_m();
         view.trajectories = flown
             .iter()
             .map(|(i, f)| mavguide_report::RunTrajectory {

@@ -9,16 +9,15 @@ mod run;
 mod view;
 
 use crate::args::{
-    Cli, Command, GuidanceArg, MapArgs, PictureArgs, ScenarioFlags, SensorModelArg, VehicleArg,
+    Cli, Command, GuidanceArg, MapArgs, PictureArgs, ScenarioFlags, SensorKindArg, SensorModelArg,
+    VehicleArg,
 };
 use crate::Failure;
+use mavguide_core::{SensorKind, SensorModel};
 use mavguide_io::ScenarioFile;
 use mavguide_maps::{load_map, LoadedMap, MapOptions};
+use mavguide_scenario::{GuidanceMode, VehicleKind};
 use std::path::Path;
-
-/// A batch report embeds full trajectories (for its time slider) of the first run and of at most
-/// this many failed runs: more would make the page heavy.
-pub(super) const REPORT_FAILED_TRAJECTORIES: usize = 12;
 
 /// Runs the command.
 pub fn dispatch(cli: Cli) -> Result<(), Failure> {
@@ -74,34 +73,31 @@ fn read_map(path: &Path, args: &MapArgs) -> Result<LoadedMap, Failure> {
 /// Flags that override the scenario file's fields, for `run` and `batch`.
 fn apply_flags(file: &mut ScenarioFile, f: &ScenarioFlags) {
     if let Some(v) = f.vehicle {
-        file.vehicle.model = Some(
-            match v {
-                VehicleArg::Kinematic => "kinematic",
-                VehicleArg::Mav6dof => "mav6dof",
-            }
-            .into(),
-        );
+        file.vehicle.model = Some(match v {
+            VehicleArg::Kinematic => VehicleKind::Kinematic,
+            VehicleArg::Mav6dof => VehicleKind::Mav6dof,
+        });
     }
     if let Some(g) = f.guidance {
-        file.guidance.mode = Some(
-            match g {
-                GuidanceArg::Thesis => "thesis",
-                GuidanceArg::Enhanced => "enhanced",
-            }
-            .into(),
-        );
+        file.guidance.mode = Some(match g {
+            GuidanceArg::Thesis => GuidanceMode::Thesis,
+            GuidanceArg::Enhanced => GuidanceMode::Enhanced,
+        });
+    }
+    if let Some(k) = f.sensor {
+        file.sensor.kind = Some(match k {
+            SensorKindArg::Rays => SensorKind::Rays,
+            SensorKindArg::Scan => SensorKind::Scan,
+        });
     }
     if let Some(r) = f.range {
         file.sensor.range_m = Some(r);
     }
     if let Some(m) = f.sensor_model {
-        file.sensor.model = Some(
-            match m {
-                SensorModelArg::Thesis => "thesis",
-                SensorModelArg::Exact => "exact",
-            }
-            .into(),
-        );
+        file.sensor.model = Some(match m {
+            SensorModelArg::Thesis => SensorModel::Thesis,
+            SensorModelArg::Exact => SensorModel::Exact,
+        });
     }
     if let Some(t) = f.max_time {
         file.sim.max_time_s = Some(t);

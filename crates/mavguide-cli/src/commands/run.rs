@@ -32,10 +32,10 @@ pub(super) fn run(a: RunArgs) -> Result<(), Failure> {
     built.scenario.sim.record_trajectory =
         a.trajectory.is_some() || a.plot.is_some() || a.report.is_some();
     let map = read_map(&built.map, &a.map_args)?;
-    let result = mavguide_sim::fly(&map.world, &built.scenario)
+    let result = mavguide_scenario::fly(&map.world, &built.scenario)
         .map_err(|e| Failure::Input(format!("{origin}: {e}")))?;
     if let Some(path) = &a.trajectory {
-        mavguide_io::write_trajectory_csv(path, &result)
+        mavguide_io::write_trajectory_csv(path, &result, Some(&built.resolved))
             .map_err(|e| Failure::Other(e.to_string()))?;
     }
     if let Some(path) = &a.plot {
@@ -49,7 +49,7 @@ pub(super) fn run(a: RunArgs) -> Result<(), Failure> {
         let view = mavguide_report::RunView {
             result: &result,
             target: &built.scenario.target,
-            sensor_range_m: built.scenario.sensor.range_m,
+            sensor_range_m: built.scenario.sensor.range_m(),
             title: format!("mavguide run: {origin}"),
         };
         write_file(
@@ -57,7 +57,7 @@ pub(super) fn run(a: RunArgs) -> Result<(), Failure> {
             mavguide_report::run_report(&map.world, &view).as_bytes(),
         )?;
     }
-    let report = RunReport::new(&result);
+    let report = RunReport::new(&result, Some(&built.resolved));
     if a.json {
         println!("{}", report.to_json());
     } else {

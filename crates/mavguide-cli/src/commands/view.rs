@@ -1,256 +1,330 @@
-//! `mavguide plot` and `mavguide report`: pictures and pages of a saved flight.
+//! `mavguide plot` and `mavguide report`: pictures and pages of a saved flight or batch.
+//!
+//! Each input records the scenario it was flown with (trajectory CSV: the first row's
+//! `scenario` cell; run JSON: its `scenario` object; runs CSV: the first row of each batch), so
+//! the map, the sensor and the settings come from there unless `--map` / `--scenario` say
+//! otherwise. Re-flown flights (a run JSON, a runs CSV) must reproduce what was recorded.
 
 use super::{input, read_map, write_file, write_picture};
-use crate::args::{PlotArgs, PlotKind, ReportArgs};
+use crate::args::{MapArgs, PictureArgs, PlotArgs, PlotKind, ReportArgs};
 use crate::Failure;
+use mavguide_io::ScenarioFile;
+use mavguide_maps::LoadedMap;
+use mavguide_sim::{FlightResult, Outcome};
+use std::path::{Path, PathBuf};
 
-/// A run's JSON report has no trajectory to draw or replay: say what to give instead.
-fn refuse_run_json(path: &std::path::Path) -> Result<(), Failure> {
-    if path.extension().is_some_and(|e| e == "json") {
+/// What the input is.
+enum Saved {
+    /// A trajectory CSV: the flight as recorded.
+    Flight {
+        result: Box<FlightResult>,
+        scenario: Option<mavguide_scenario::Scenario>,
+    },
+    /// A run's JSON, flown again.
+    Reflown {
+        result: Box<FlightResult>,
+        scenario: mavguide_scenario::Scenario,
+    },
+    /// A batch's runs, flown again.
+    Batch(mavguide_experiments::Reflown, mavguide_scenario::Scenario),
+}
+
+fn is_json(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e == "json")
+}
+
+/// The scenario `--scenario` names, else the one recorded; with `--map` overriding its map.
+fn scenario_file(
+    given: Option<&Path>,
+    recorded: Option<ScenarioFile>,
+    input_path: &Path,
+) -> Result<Option<ScenarioFile>, Failure> {
+    Ok(match given {
+        Some(p) => Some(ScenarioFile::read(p).map_err(input)?),
+        None => {
+            if recorded.is_none() {
+                eprintln!(
+                    "note: {}: records no scenario (written by an older mavguide?); using default settings",
+                    input_path.display()
+                );
+            }
+            recorded
+        }
+    })
+}
+
+/// Builds `file` (map from `--map` if given), named after `input_path`.
+fn build(
+    file: Option<ScenarioFile>,
+    map: Option<&Path>,
+    input_path: &Path,
+) -> Result<(PathBuf, Option<mavguide_scenario::Scenario>), Failure> {
+    let Some(mut file) = file else {
+        let map = map.ok_or_else(|| {
+            Failure::Input(format!(
+                "{}: records no scenario, so no map: pass --map",
+                input_path.display()
+            ))
+        })?;
+        return Ok((map.to_owned(), None));
+    };
+    if let Some(m) = map {
+        file.map = Some(m.to_owned());
+    }
+    let label = format!("{} (its scenario)", input_path.display());
+    let built = file.build(&label).map_err(input)?;
+    Ok((built.map, Some(built.scenario)))
+}
+
+fn load(
+    path: &Path,
+    scenario: Option<&Path>,
+    map: Option<&Path>,
+    map_args: &MapArgs,
+) -> Result<(LoadedMap, Saved), Failure> {
+    if is_json(path) {
+        let run = mavguide_io::read_run_json(path).map_err(input)?;
+        let file = scenario_file(scenario, run.scenario, path)?;
+        let (map_path, built) = build(file, map, path)?;
+        let scenario = built.ok_or_else(|| {
+            Failure::Input(format!(
+                "{}: a run's JSON without its scenario cannot be flown again: pass --scenario",
+                path.display()
+            ))
+        })?;
+        let loaded = read_map(&map_path, map_args)?;
+        let mut recorded = scenario.clone();
+        recorded.sim.record_trajectory = true;
+        let result = mavguide_scenario::fly(&loaded.world, &recorded)
+            .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?;
+        let time = (result.time_s * 1e6).round() / 1e6;
+        if result.outcome.name() != run.outcome || time != run.time_s {
+            return Err(Failure::Input(format!(
+                "{}: the run does not reproduce ({} after {} s recorded, {} after {} s now): another map or map options?",
+                path.display(),
+                run.outcome,
+                run.time_s,
+                result.outcome.name(),
+                time
+            )));
+        }
+        let saved = Saved::Reflown {
+            result: Box::new(result),
+            scenario,
+        };
+        return Ok((loaded, saved));
+    }
+    if mavguide_io::is_runs_csv(path) {
+        return load_runs(path, scenario, map, map_args);
+    }
+    let flight = mavguide_io::read_trajectory_csv(path).map_err(input)?;
+    let file = scenario_file(scenario, flight.scenario.clone(), path)?;
+    let (map_path, built) = build(file, map, path)?;
+    let loaded = read_map(&map_path, map_args)?;
+    let outcome = flight
+        .outcome
+        .as_deref()
+        .and_then(Outcome::from_name)
+        .unwrap_or(Outcome::Timeout);
+    let collision_radius = built
+        .as_ref()
+        .map_or(mavguide_sim::SimConfig::default(), |s| s.sim)
+        .collision_radius_m;
+    let result = FlightResult::from_recording(
+        &loaded.world,
+        flight.samples,
+        flight.transitions,
+        outcome,
+        collision_radius,
+    );
+    let saved = Saved::Flight {
+        result: Box::new(result),
+        scenario: built,
+    };
+    Ok((loaded, saved))
+}
+
+fn load_runs(
+    path: &Path,
+    scenario: Option<&Path>,
+    map: Option<&Path>,
+    map_args: &MapArgs,
+) -> Result<(LoadedMap, Saved), Failure> {
+    let rows = mavguide_io::read_runs_csv(path).map_err(input)?;
+    let first_sweep = rows[0].sweep.clone();
+    if let Some((p, v)) = &first_sweep {
+        eprintln!(
+            "note: {}: a sweep over {p}; showing its first value, {v}",
+            path.display()
+        );
+    }
+    let rows: Vec<_> = rows
+        .into_iter()
+        .filter(|r| r.sweep == first_sweep)
+        .collect();
+    let file = scenario_file(scenario, rows[0].scenario.clone(), path)?;
+    let file = match (file, scenario, &first_sweep) {
+        // An explicit scenario file gets the sweep's value applied, as `batch --sweep` did.
+        (Some(_), Some(p), Some((param, value))) => {
+            let mut source = mavguide_io::ScenarioSource::read(p).map_err(input)?;
+            source
+                .set(param, value)
+                .map_err(|e| Failure::Input(format!("{}: sweep {param}: {e}", path.display())))?;
+            Some(source.parse().map_err(input)?)
+        }
+        (f, _, _) => f,
+    };
+    let mut file = file.unwrap_or_default();
+    if file.map.is_none() && map.is_none() {
         return Err(Failure::Input(format!(
-            "{}: a run's JSON holds no trajectory; write one with `mavguide run ... --trajectory FILE.csv` (or use `run --plot` / `run --report`)",
+            "{}: records no scenario, so no map: pass --map",
             path.display()
         )));
     }
-    Ok(())
+    // The protocol set every run's start and target.
+    file.start = Default::default();
+    file.target = mavguide_io::TargetSpec {
+        position: Some([0.0, 0.0]),
+        track: None,
+    };
+    let (map_path, built) = build(Some(file), map, path)?;
+    let template = built.expect("built from a file");
+    let loaded = read_map(&map_path, map_args)?;
+    let recorded: Vec<_> = rows
+        .iter()
+        .map(|r| mavguide_experiments::RecordedRun {
+            index: r.index,
+            start: mavguide_vehicle::Pose {
+                position: r.start,
+                heading: r.heading,
+            },
+            target: r.target,
+            outcome: r.outcome.clone(),
+            time_s: r.time_s,
+        })
+        .collect();
+    let reflown = mavguide_experiments::refly(
+        &loaded.world,
+        &template,
+        &recorded,
+        mavguide_report::EMBEDDED_FAILED_RUNS,
+    )
+    .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?;
+    Ok((loaded, Saved::Batch(reflown, template)))
 }
 
 pub(super) fn plot(a: PlotArgs) -> Result<(), Failure> {
-    refuse_run_json(&a.input)?;
-    if mavguide_io::is_runs_csv(&a.input) {
-        let map = read_map(&a.map, &a.map_args)?;
-        let batch = refly(&a.input, &a.map, a.scenario.as_deref(), &map.world)?.batch;
-        let runs: Vec<mavguide_plot::BatchRunView> = batch
-            .runs
-            .iter()
-            .map(|r| mavguide_plot::BatchRunView {
-                path: &r.path,
-                start: r.start.position,
-                target: r.target,
-                outcome: r.outcome,
-                collision: r.collision.map(|c| c.position),
-            })
-            .collect();
-        return write_picture(&a.output, &a.picture, |opts, format| {
-            mavguide_plot::batch_map(&map.world, &runs, opts, format)
-        });
-    }
-    let flight = mavguide_io::read_trajectory_csv(&a.input).map_err(input)?;
-    let map = read_map(&a.map, &a.map_args)?;
-    let (target, collision) = replay(&flight, &map.world);
-    let view = mavguide_plot::FlightView {
-        samples: &flight.samples,
-        transitions: &flight.transitions,
-        collision,
-        target: &target,
-        label: None,
+    // Check the output before any work.
+    mavguide_plot::Format::from_path(&a.output).ok_or_else(|| {
+        Failure::Input(format!(
+            "{}: the picture must be .svg or .png",
+            a.output.display()
+        ))
+    })?;
+    let (map, saved) = load(
+        &a.input,
+        a.scenario.as_deref(),
+        a.map.as_deref(),
+        &a.map_args,
+    )?;
+    let (result, scenario) = match saved {
+        Saved::Batch(reflown, _) => return plot_batch(&map, &reflown, &a.output, &a.picture),
+        Saved::Flight { result, scenario } => (result, scenario),
+        Saved::Reflown { result, scenario } => (result, Some(scenario)),
     };
+    let target = target_of(&result, scenario.as_ref());
+    let view = mavguide_plot::FlightView::of(&result, &target);
     write_picture(&a.output, &a.picture, |opts, format| match a.kind {
         PlotKind::Map => mavguide_plot::map_flight(&map.world, &view, opts, format),
         PlotKind::Series => mavguide_plot::time_series(&view, Some(&map.world), opts, format),
     })
 }
 
+fn plot_batch(
+    map: &LoadedMap,
+    reflown: &mavguide_experiments::Reflown,
+    output: &Path,
+    picture: &PictureArgs,
+) -> Result<(), Failure> {
+    let runs: Vec<mavguide_plot::BatchRunView> = reflown
+        .batch
+        .runs
+        .iter()
+        .map(|r| mavguide_plot::BatchRunView {
+            path: &r.path,
+            start: r.start.position,
+            target: r.target,
+            outcome: r.outcome,
+            collision: r.collision.map(|c| c.position),
+        })
+        .collect();
+    write_picture(output, picture, |opts, format| {
+        mavguide_plot::batch_map(&map.world, &runs, opts, format)
+    })
+}
+
+/// The target's track: the scenario's, or, for a file without one, what its samples show.
+fn target_of(
+    result: &FlightResult,
+    scenario: Option<&mavguide_scenario::Scenario>,
+) -> mavguide_sim::TargetTrack {
+    if let Some(s) = scenario {
+        return s.target.clone();
+    }
+    let mut track: Vec<(f64, mavguide_core::Vec2)> = Vec::new();
+    for s in &result.trajectory {
+        if track.last().map(|&(_, p)| p) != Some(s.target) {
+            track.push((s.t_s, s.target));
+        }
+    }
+    match track.len() {
+        1 => mavguide_sim::TargetTrack::Fixed(track[0].1),
+        _ => mavguide_sim::TargetTrack::Track(track),
+    }
+}
+
 pub(super) fn report(a: ReportArgs) -> Result<(), Failure> {
-    refuse_run_json(&a.input)?;
-    if mavguide_io::is_runs_csv(&a.input) {
-        let map = read_map(&a.map, &a.map_args)?;
-        let Reflown {
-            batch,
-            flights,
-            sensor_range_m,
-        } = refly(&a.input, &a.map, a.scenario.as_deref(), &map.world)?;
-        let mut view = mavguide_report::BatchView::new(
-            &batch,
-            format!("mavguide batch: {}", a.input.display()),
-        );
-        view.sensor_range_m = sensor_range_m;
-        view.trajectories = flights
-            .iter()
-            .map(|(i, f)| mavguide_report::RunTrajectory {
-                run: *i,
-                samples: &f.trajectory,
-            })
-            .collect();
-        return write_file(
-            &a.output,
-            mavguide_report::batch_report(&map.world, &view).as_bytes(),
-        );
-    }
-    if !(a.range.is_finite() && a.range > 0.0) {
-        return Err(Failure::Input(format!(
-            "--range must be positive, got {}",
-            a.range
-        )));
-    }
-    let flight = mavguide_io::read_trajectory_csv(&a.input).map_err(input)?;
-    let map = read_map(&a.map, &a.map_args)?;
-    let (target, collision) = replay(&flight, &map.world);
-    let last = flight.samples.last().expect("a trajectory file has rows");
-    let first = flight.samples.first().expect("a trajectory file has rows");
-    let outcome = match flight.outcome.as_deref() {
-        Some("reached") => mavguide_sim::Outcome::Reached,
-        Some("collided") => mavguide_sim::Outcome::Collided,
-        _ => mavguide_sim::Outcome::Timeout,
+    let (map, saved) = load(
+        &a.input,
+        a.scenario.as_deref(),
+        a.map.as_deref(),
+        &a.map_args,
+    )?;
+    let default_range = mavguide_core::RaySensorSpec::default().range_m;
+    let (result, scenario) = match saved {
+        Saved::Batch(reflown, template) => {
+            let mut view = mavguide_report::BatchView::new(
+                &reflown.batch,
+                format!("mavguide batch: {}", a.input.display()),
+            );
+            view.sensor_range_m = template.sensor.range_m();
+            view.trajectories = reflown
+                .flights
+                .iter()
+                .map(|(i, f)| mavguide_report::RunTrajectory {
+                    run: *i,
+                    samples: &f.trajectory,
+                })
+                .collect();
+            return write_file(
+                &a.output,
+                mavguide_report::batch_report(&map.world, &view).as_bytes(),
+            );
+        }
+        Saved::Flight { result, scenario } => (result, scenario),
+        Saved::Reflown { result, scenario } => (result, Some(scenario)),
     };
-    let path_length_m = flight
-        .samples
-        .windows(2)
-        .map(|w| w[0].position.distance(w[1].position))
-        .sum();
-    let result = mavguide_sim::FlightResult {
-        outcome,
-        time_s: last.t_s - first.t_s,
-        path_length_m,
-        min_clearance_m: flight
-            .samples
-            .iter()
-            .filter_map(|s| map.world.nearest_wall(s.position).map(|(_, d)| d))
-            .fold(f64::INFINITY, f64::min),
-        min_target_distance_m: flight
-            .samples
-            .iter()
-            .map(|s| s.position.distance(s.target))
-            .fold(f64::INFINITY, f64::min),
-        collision,
-        transitions: flight.transitions.clone(),
-        trajectory: flight.samples.clone(),
-    };
+    let target = target_of(&result, scenario.as_ref());
     let view = mavguide_report::RunView {
         result: &result,
         target: &target,
-        sensor_range_m: a.range,
+        sensor_range_m: scenario
+            .as_ref()
+            .map_or(default_range, |s| s.sensor.range_m()),
         title: format!("mavguide run: {}", a.input.display()),
     };
     write_file(
         &a.output,
         mavguide_report::run_report(&map.world, &view).as_bytes(),
     )
-}
-
-/// The target track and the collision a trajectory file implies.
-fn replay(
-    flight: &mavguide_io::TrajectoryFile,
-    world: &mavguide_world::World,
-) -> (mavguide_sim::TargetTrack, Option<mavguide_sim::Collision>) {
-    let last = flight.samples.last().expect("a trajectory file has rows");
-    let collision =
-        (flight.outcome.as_deref() == Some("collided")).then(|| mavguide_sim::Collision {
-            t_s: last.t_s,
-            position: last.position,
-            obstacle: world
-                .nearest_wall(last.position)
-                .map_or(mavguide_core::ObstacleId(0), |(id, _)| id),
-        });
-    let mut track: Vec<(f64, mavguide_core::Vec2)> = Vec::new();
-    for s in &flight.samples {
-        if track.last().map(|&(_, p)| p) != Some(s.target) {
-            track.push((s.t_s, s.target));
-        }
-    }
-    let target = if track.len() == 1 {
-        mavguide_sim::TargetTrack::Fixed(track[0].1)
-    } else {
-        mavguide_sim::TargetTrack::Track(track)
-    };
-    (target, collision)
-}
-
-/// A batch re-flown from its runs CSV.
-struct Reflown {
-    batch: mavguide_experiments::BatchResult,
-    /// Full flights (every step) of some runs, by run index.
-    flights: Vec<(usize, mavguide_sim::FlightResult)>,
-    sensor_range_m: f64,
-}
-
-/// Re-flies the runs of a `batch --out` file (the first sweep value's, for a sweep) with the
-/// batch's scenario settings, checking that each reproduces the outcome and time written in the
-/// file. Returns the batch, the full flights of its first run and of the first
-/// [`REPORT_FAILED_TRAJECTORIES`](super::REPORT_FAILED_TRAJECTORIES) failures (for a
-/// report's time slider), and the sensor range.
-fn refly(
-    csv: &std::path::Path,
-    map_path: &std::path::Path,
-    scenario: Option<&std::path::Path>,
-    world: &mavguide_world::World,
-) -> Result<Reflown, Failure> {
-    let rows = mavguide_io::read_runs_csv(csv).map_err(input)?;
-    let first_sweep = rows[0].sweep.clone();
-    let rows: Vec<_> = rows
-        .into_iter()
-        .filter(|r| r.sweep == first_sweep)
-        .collect();
-    if let Some((p, v)) = &first_sweep {
-        eprintln!(
-            "note: {}: a sweep over {p}; showing its first value, {v}",
-            csv.display()
-        );
-    }
-    let mut source = match scenario {
-        Some(p) => mavguide_io::ScenarioSource::read(p).map_err(input)?,
-        None => mavguide_io::ScenarioSource::default(),
-    };
-    if let Some((p, v)) = &first_sweep {
-        source
-            .set(p, v)
-            .map_err(|e| Failure::Input(format!("{}: sweep {p}: {e}", csv.display())))?;
-    }
-    let mut file = source.parse().map_err(input)?;
-    file.map = Some(map_path.to_owned());
-    file.start = Default::default();
-    file.target = mavguide_io::TargetSpec {
-        position: Some([0.0, 0.0]),
-        track: None,
-    };
-    let label = scenario.map_or_else(
-        || "default settings".to_owned(),
-        |p| p.display().to_string(),
-    );
-    let template = file.build(&label).map_err(input)?.scenario;
-    let mut runs = Vec::with_capacity(rows.len());
-    let mut flights = Vec::new();
-    let mut failures = 0;
-    for (k, row) in rows.iter().enumerate() {
-        let planned = mavguide_experiments::PlannedRun {
-            index: row.index,
-            start: mavguide_vehicle::Pose {
-                position: row.start,
-                heading: row.heading,
-            },
-            target: row.target,
-        };
-        let (record, flight) = mavguide_experiments::fly_run(world, &template, &planned)
-            .map_err(|e| Failure::Input(format!("{}: {e}", csv.display())))?;
-        let time = (record.time_s * 1e6).round() / 1e6;
-        if record.outcome.name() != row.outcome || time != row.time_s {
-            return Err(Failure::Input(format!(
-                "{}: run {} does not reproduce ({} after {} s in the file, {} after {} s now): \
-                 give the batch's --scenario (and the same map options)",
-                csv.display(),
-                row.index,
-                row.outcome,
-                row.time_s,
-                record.outcome.name(),
-                time
-            )));
-        }
-        // As `batch --report`: full flights for the first run and the first failures.
-        let failed = record.outcome != mavguide_sim::Outcome::Reached;
-        if failed {
-            failures += 1;
-        }
-        if k == 0 || (failed && failures <= super::REPORT_FAILED_TRAJECTORIES) {
-            flights.push((record.index, flight));
-        }
-        runs.push(record);
-    }
-    Ok(Reflown {
-        batch: mavguide_experiments::BatchResult {
-            runs,
-            skipped: Vec::new(),
-        },
-        flights,
-        sensor_range_m: template.sensor.range_m,
-    })
 }

@@ -1,0 +1,325 @@
+//! A flight described as data, and its assembly: which guidance, which sensor, which aircraft,
+//! made from a [`Scenario`] and handed to the simulator, which flies any of them.
+//!
+//! This is the one place that knows every concrete guidance mode and vehicle model; the
+//! simulator below knows only the [`Guidance`] and [`Vehicle`] traits, the experiments and file
+//! formats above know only scenarios.
+//!
+//! ```
+//! use mavguide_core::{Heading, Vec2};
+//! use mavguide_scenario::Scenario;
+//! use mavguide_sim::{Outcome, TargetTrack};
+//! use mavguide_vehicle::Pose;
+//! use mavguide_world::{BuildOptions, MapFeature, MapGeometry, World};
+//! let square = vec![
+//!     Vec2::new(-10.0, 90.0), Vec2::new(10.0, 90.0), Vec2::new(10.0, 110.0), Vec2::new(-10.0, 110.0),
+//! ];
+//! let feature = MapFeature { index: 0, part: 0, geometry: MapGeometry::Polygon(vec![square]) };
+//! let (world, _) = World::build(vec![feature], &BuildOptions::default()).unwrap();
+//! let scenario = Scenario {
+//!     start: Pose { position: Vec2::new(0.0, 0.0), heading: Heading::NORTH },
+//!     target: TargetTrack::Fixed(Vec2::new(0.0, 200.0)),
+//!     ..Scenario::default()
+//! };
+//! let flight = mavguide_scenario::fly(&world, &scenario).unwrap();
+//! assert_eq!(flight.outcome, Outcome::Reached);
+//! ```
+#![deny(missing_docs)]
+
+mod modes;
+
+pub use modes::{state_label, GuidanceMode, VehicleKind};
+
+use mavguide_core::{
+    Automaton, Guidance, Heading, RaySensorSpec, SensorKind, ThesisParams, TurnCapability, Vec2,
+};
+use mavguide_mav6dof::{Mav6Dof, MavParams};
+use mavguide_sensors::SensorConfig;
+use mavguide_sim::{FlightResult, FlightSetup, ScenarioError, SimConfig, TargetTrack};
+use mavguide_vehicle::{Kinematic, KinematicParams, Pose, Vehicle};
+use mavguide_world::World;
+
+/// Which guidance flies the aircraft, with its parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GuidanceConfig {
+    /// The thesis's automaton.
+    Thesis(ThesisParams),
+}
+
+impl Default for GuidanceConfig {
+    fn default() -> Self {
+        GuidanceConfig::Thesis(ThesisParams::default())
+    }
+}
+
+impl GuidanceConfig {
+    /// The mode's name.
+    pub fn mode(&self) -> GuidanceMode {
+        match self {
+            GuidanceConfig::Thesis(_) => GuidanceMode::Thesis,
+        }
+    }
+
+    /// The sensor the mode reads.
+    pub fn sensor_kind(&self) -> SensorKind {
+        match self {
+            GuidanceConfig::Thesis(_) => SensorKind::Rays,
+        }
+    }
+
+    /// The sensor the mode flies with unless told otherwise.
+    pub fn default_sensor(&self) -> SensorConfig {
+        match self {
+            GuidanceConfig::Thesis(_) => SensorConfig::Rays(RaySensorSpec::default()),
+        }
+    }
+
+    fn check(&self) -> Result<(), ScenarioError> {
+        match self {
+            GuidanceConfig::Thesis(p) => {
+                let mut p = *p;
+                for name in ThesisParams::NAMES {
+                    let v = *p.field_mut(name).expect("listed name");
+                    if !v.is_finite() || v < 0.0 {
+                        return Err(problem(
+                            "guidance",
+                            format!("{name} must be finite and >= 0, got {v}"),
+                        ));
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// Which aircraft model is flown, with its parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum VehicleConfig {
+    /// Constant speed, first-order yaw-rate lag.
+    Kinematic(KinematicParams),
+    /// The thesis's nonlinear 6-DOF MAV with its inner loops (Appendix A.1, section 4), started
+    /// trimmed in level flight at its speed and altitude set-points.
+    Mav6dof(Box<MavParams>),
+}
+
+impl Default for VehicleConfig {
+    fn default() -> Self {
+        VehicleConfig::Kinematic(KinematicParams::default())
+    }
+}
+
+impl VehicleConfig {
+    /// The model's name.
+    pub fn kind(&self) -> VehicleKind {
+        match self {
+            VehicleConfig::Kinematic(_) => VehicleKind::Kinematic,
+            VehicleConfig::Mav6dof(_) => VehicleKind::Mav6dof,
+        }
+    }
+
+    fn check(&self) -> Result<(), ScenarioError> {
+        match self {
+            VehicleConfig::Kinematic(k) => {
+                mavguide_sim::positive("vehicle.speed_mps", k.speed_mps)?;
+                mavguide_sim::positive("vehicle.max_yaw_rate_rps", k.max_yaw_rate_rps)?;
+                if !(k.yaw_time_constant_s.is_finite() && k.yaw_time_constant_s >= 0.0) {
+                    return Err(problem(
+                        "vehicle.yaw_time_constant_s",
+                        "must be finite and >= 0",
+                    ));
+                }
+                Ok(())
+            }
+            VehicleConfig::Mav6dof(p) => p
+                .validate()
+                .map_err(|e| problem("vehicle", format!("6-DOF parameters: {e}"))),
+        }
+    }
+
+    /// How the aircraft turns (for guidance that plans with it and for the judge). For the
+    /// 6-DOF aircraft this flies trial turns: some tens of milliseconds.
+    pub fn turn_capability(&self) -> Result<TurnCapability, ScenarioError> {
+        match self {
+            VehicleConfig::Kinematic(k) => Ok(k.turn_capability()),
+            VehicleConfig::Mav6dof(p) => mavguide_mav6dof::guidance_turn_capability(p)
+                .map_err(|e| problem("vehicle", format!("6-DOF turn capability: {e}"))),
+        }
+    }
+
+    /// The aircraft at `start`.
+    fn build(&self, start: Pose) -> Result<Box<dyn Vehicle>, ScenarioError> {
+        Ok(match self {
+            VehicleConfig::Kinematic(p) => Box::new(Kinematic::new(*p, start)),
+            VehicleConfig::Mav6dof(p) => Box::new(Mav6Dof::trimmed(**p, start).map_err(|e| {
+                problem("vehicle", format!("cannot start the 6-DOF aircraft: {e}"))
+            })?),
+        })
+    }
+}
+
+/// Everything one flight needs besides the map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// Start pose.
+    pub start: Pose,
+    /// Where the target is over time.
+    pub target: TargetTrack,
+    /// The sensor.
+    pub sensor: SensorConfig,
+    /// The guidance.
+    pub guidance: GuidanceConfig,
+    /// The aircraft.
+    pub vehicle: VehicleConfig,
+    /// Stepping and judging.
+    pub sim: SimConfig,
+}
+
+impl Default for Scenario {
+    /// The thesis's setting: start at the origin heading north, a target 200 m north, the
+    /// thesis's sensors, guidance, aircraft speed and step.
+    fn default() -> Self {
+        Scenario {
+            start: Pose {
+                position: Vec2::new(0.0, 0.0),
+                heading: Heading::NORTH,
+            },
+            target: TargetTrack::Fixed(Vec2::new(0.0, 200.0)),
+            sensor: SensorConfig::default(),
+            guidance: GuidanceConfig::default(),
+            vehicle: VehicleConfig::default(),
+            sim: SimConfig::default(),
+        }
+    }
+}
+
+fn problem(field: &'static str, text: impl Into<String>) -> ScenarioError {
+    ScenarioError {
+        field,
+        problem: text.into(),
+    }
+}
+
+/// A scenario checked and made ready to fly, once for any number of flights from other
+/// starts to other targets (a batch): what is costly to work out (the 6-DOF aircraft's turn
+/// capability) is worked out here.
+#[derive(Clone, Debug)]
+pub struct Prepared<'s> {
+    scenario: &'s Scenario,
+    turn: Option<TurnCapability>,
+}
+
+impl Scenario {
+    /// Checks what does not depend on the map (guidance, vehicle, sensor pairing) and works out
+    /// what the guidance needs of the vehicle.
+    pub fn prepare(&self) -> Result<Prepared<'_>, ScenarioError> {
+        self.guidance.check()?;
+        self.vehicle.check()?;
+        if self.sensor.kind() != self.guidance.sensor_kind() {
+            return Err(problem(
+                "sensor.kind",
+                format!(
+                    "{} guidance reads the {} sensor, not the {} one",
+                    self.guidance.mode().name(),
+                    kind_name(self.guidance.sensor_kind()),
+                    kind_name(self.sensor.kind())
+                ),
+            ));
+        }
+        Ok(Prepared {
+            scenario: self,
+            turn: None,
+        })
+    }
+
+    fn setup(&self) -> FlightSetup {
+        FlightSetup {
+            target: self.target.clone(),
+            sensor: self.sensor,
+            sim: self.sim,
+        }
+    }
+}
+
+/// The name of a sensor kind as scenarios spell it (`sensor.kind`).
+pub fn kind_name(kind: SensorKind) -> &'static str {
+    match kind {
+        SensorKind::Rays => "rays",
+        SensorKind::Scan => "scan",
+    }
+}
+
+impl Prepared<'_> {
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        self.scenario
+    }
+
+    /// How the aircraft turns (worked out on first use).
+    pub fn turn_capability(&mut self) -> Result<TurnCapability, ScenarioError> {
+        if let Some(t) = self.turn {
+            return Ok(t);
+        }
+        let t = self.scenario.vehicle.turn_capability()?;
+        self.turn = Some(t);
+        Ok(t)
+    }
+
+    /// Checks the scenario against `world` (start and target in free space) and flies it.
+    pub fn fly(&self, world: &World) -> Result<FlightResult, ScenarioError> {
+        let s = self.scenario;
+        self.fly_setup(world, s.start, &s.setup())
+    }
+
+    /// Flies the scenario from `start` to `target` instead of its own, the rest unchanged
+    /// (trajectory recorded if `record_trajectory`): a run of a batch.
+    pub fn fly_run(
+        &self,
+        world: &World,
+        start: Pose,
+        target: Vec2,
+        record_trajectory: bool,
+    ) -> Result<FlightResult, ScenarioError> {
+        let mut setup = self.scenario.setup();
+        setup.target = TargetTrack::Fixed(target);
+        setup.sim.record_trajectory = record_trajectory;
+        self.fly_setup(world, start, &setup)
+    }
+
+    fn fly_setup(
+        &self,
+        world: &World,
+        start: Pose,
+        setup: &FlightSetup,
+    ) -> Result<FlightResult, ScenarioError> {
+        mavguide_sim::validate(world, &start, setup)?;
+        let mut vehicle = self.scenario.vehicle.build(start)?;
+        let mut guidance = self.guidance()?;
+        Ok(mavguide_sim::fly(
+            world,
+            setup,
+            vehicle.as_mut(),
+            guidance.as_mut(),
+        ))
+    }
+
+    fn guidance(&self) -> Result<Box<dyn Guidance>, ScenarioError> {
+        let s = self.scenario;
+        Ok(match (&s.guidance, &s.sensor) {
+            (GuidanceConfig::Thesis(p), SensorConfig::Rays(spec)) => {
+                Box::new(Automaton::with_sensor(*p, *spec))
+            }
+            (g, _) => {
+                return Err(problem(
+                    "sensor.kind",
+                    format!("{} guidance cannot read this sensor", g.mode().name()),
+                ))
+            }
+        })
+    }
+}
+
+/// Checks `scenario` against `world` and flies it.
+pub fn fly(world: &World, scenario: &Scenario) -> Result<FlightResult, ScenarioError> {
+    scenario.prepare()?.fly(world)
+}
