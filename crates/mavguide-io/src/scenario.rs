@@ -7,6 +7,7 @@ use crate::InputError;
 use mavguide_core::{
     Angle, Heading, RaySensorSpec, ScanGeometry, SensorKind, SensorModel, ThesisParams, Vec2,
 };
+use mavguide_enhanced::EnhancedParams;
 use mavguide_mav6dof::MavParams;
 use mavguide_scenario::{GuidanceConfig, GuidanceMode, Scenario, VehicleConfig, VehicleKind};
 use mavguide_sensors::SensorConfig;
@@ -507,10 +508,25 @@ impl ScenarioFile {
                 }
                 Ok(GuidanceConfig::Thesis(p))
             }
-            GuidanceMode::Enhanced => Err(o.field(
-                "guidance.mode",
-                "`enhanced` guidance is not implemented yet; use `thesis`",
-            )),
+            GuidanceMode::Enhanced => {
+                let mut p = EnhancedParams::default();
+                for (name, v) in &self.guidance.params {
+                    let slot = p.field_mut(name).ok_or_else(|| {
+                        o.field(
+                            &format!("guidance.{name}"),
+                            format!(
+                                "unknown parameter of enhanced guidance; expected `mode` or one of: {}",
+                                EnhancedParams::NAMES.join(", ")
+                            ),
+                        )
+                    })?;
+                    *slot = *v;
+                }
+                if let Err((name, range)) = p.check() {
+                    return Err(o.field(&format!("guidance.{name}"), format!("must be {range}")));
+                }
+                Ok(GuidanceConfig::Enhanced(p))
+            }
         }
     }
 
@@ -678,16 +694,20 @@ impl ScenarioFile {
             },
         };
         let guidance = match built.guidance {
-            GuidanceConfig::Thesis(p) => {
-                let mut p = p;
-                GuidanceSpec {
-                    mode: Some(GuidanceMode::Thesis),
-                    params: ThesisParams::NAMES
-                        .iter()
-                        .map(|n| (n.to_string(), *p.field_mut(n).expect("listed name")))
-                        .collect(),
-                }
-            }
+            GuidanceConfig::Thesis(mut p) => GuidanceSpec {
+                mode: Some(GuidanceMode::Thesis),
+                params: ThesisParams::NAMES
+                    .iter()
+                    .map(|n| (n.to_string(), *p.field_mut(n).expect("listed name")))
+                    .collect(),
+            },
+            GuidanceConfig::Enhanced(mut p) => GuidanceSpec {
+                mode: Some(GuidanceMode::Enhanced),
+                params: EnhancedParams::NAMES
+                    .iter()
+                    .map(|n| (n.to_string(), *p.field_mut(n).expect("listed name")))
+                    .collect(),
+            },
         };
         let vehicle = match &built.vehicle {
             VehicleConfig::Kinematic(k) => VehicleSpec {
@@ -776,7 +796,9 @@ capture_radius_m = 2.0
         )
         .unwrap();
         let b = f.build("test").unwrap();
-        let GuidanceConfig::Thesis(p) = b.scenario.guidance;
+        let GuidanceConfig::Thesis(p) = b.scenario.guidance else {
+            panic!("thesis mode")
+        };
         assert_eq!(p.turn_gain_per_s, 2.0);
         assert_eq!(b.scenario.sensor.range_m(), 15.0);
         // The resolved file rebuilds the same scenario, also through JSON.

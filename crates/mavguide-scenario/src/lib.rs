@@ -33,6 +33,7 @@ pub use modes::{state_label, GuidanceMode, VehicleKind};
 use mavguide_core::{
     Automaton, Guidance, Heading, RaySensorSpec, SensorKind, ThesisParams, TurnCapability, Vec2,
 };
+use mavguide_enhanced::{Enhanced, EnhancedParams};
 use mavguide_mav6dof::{Mav6Dof, MavParams};
 use mavguide_sensors::SensorConfig;
 use mavguide_sim::{FlightResult, FlightSetup, ScenarioError, SimConfig, TargetTrack};
@@ -44,6 +45,8 @@ use mavguide_world::World;
 pub enum GuidanceConfig {
     /// The thesis's automaton.
     Thesis(ThesisParams),
+    /// mavguide's enhanced guidance (`docs/enhanced-guidance.md`).
+    Enhanced(EnhancedParams),
 }
 
 impl Default for GuidanceConfig {
@@ -57,6 +60,7 @@ impl GuidanceConfig {
     pub fn mode(&self) -> GuidanceMode {
         match self {
             GuidanceConfig::Thesis(_) => GuidanceMode::Thesis,
+            GuidanceConfig::Enhanced(_) => GuidanceMode::Enhanced,
         }
     }
 
@@ -64,6 +68,7 @@ impl GuidanceConfig {
     pub fn sensor_kind(&self) -> SensorKind {
         match self {
             GuidanceConfig::Thesis(_) => SensorKind::Rays,
+            GuidanceConfig::Enhanced(_) => SensorKind::Scan,
         }
     }
 
@@ -71,6 +76,7 @@ impl GuidanceConfig {
     pub fn default_sensor(&self) -> SensorConfig {
         match self {
             GuidanceConfig::Thesis(_) => SensorConfig::Rays(RaySensorSpec::default()),
+            GuidanceConfig::Enhanced(_) => SensorConfig::Scan(mavguide_sensors::DEFAULT_SCAN),
         }
     }
 
@@ -89,7 +95,15 @@ impl GuidanceConfig {
                 }
                 Ok(())
             }
+            GuidanceConfig::Enhanced(p) => p
+                .check()
+                .map_err(|(name, range)| problem("guidance", format!("{name} must be {range}"))),
         }
+    }
+
+    /// Whether the mode plans with the aircraft's turn capability.
+    fn needs_turn_capability(&self) -> bool {
+        matches!(self, GuidanceConfig::Enhanced(_))
     }
 }
 
@@ -226,9 +240,14 @@ impl Scenario {
                 ),
             ));
         }
+        let turn = if self.guidance.needs_turn_capability() {
+            Some(self.vehicle.turn_capability()?)
+        } else {
+            None
+        };
         Ok(Prepared {
             scenario: self,
-            turn: None,
+            turn,
         })
     }
 
@@ -255,14 +274,9 @@ impl Prepared<'_> {
         self.scenario
     }
 
-    /// How the aircraft turns (worked out on first use).
-    pub fn turn_capability(&mut self) -> Result<TurnCapability, ScenarioError> {
-        if let Some(t) = self.turn {
-            return Ok(t);
-        }
-        let t = self.scenario.vehicle.turn_capability()?;
-        self.turn = Some(t);
-        Ok(t)
+    /// How the aircraft turns, if the guidance needed it (worked out once, by `prepare`).
+    pub fn turn_capability(&self) -> Option<TurnCapability> {
+        self.turn
     }
 
     /// Checks the scenario against `world` (start and target in free space) and flies it.
@@ -294,28 +308,29 @@ impl Prepared<'_> {
     ) -> Result<FlightResult, ScenarioError> {
         mavguide_sim::validate(world, &start, setup)?;
         let mut vehicle = self.scenario.vehicle.build(start)?;
-        let mut guidance = self.guidance()?;
-        Ok(mavguide_sim::fly(
-            world,
-            setup,
-            vehicle.as_mut(),
-            guidance.as_mut(),
-        ))
-    }
-
-    fn guidance(&self) -> Result<Box<dyn Guidance>, ScenarioError> {
         let s = self.scenario;
-        Ok(match (&s.guidance, &s.sensor) {
+        let fly = |guidance: &mut dyn Guidance, vehicle: &mut dyn Vehicle| {
+            mavguide_sim::fly(world, setup, vehicle, guidance)
+        };
+        match (&s.guidance, &s.sensor) {
             (GuidanceConfig::Thesis(p), SensorConfig::Rays(spec)) => {
-                Box::new(Automaton::with_sensor(*p, *spec))
+                let mut g = Automaton::with_sensor(*p, *spec);
+                Ok(fly(&mut g, vehicle.as_mut()))
             }
-            (g, _) => {
-                return Err(problem(
-                    "sensor.kind",
-                    format!("{} guidance cannot read this sensor", g.mode().name()),
-                ))
+            (GuidanceConfig::Enhanced(p), SensorConfig::Scan(_)) => {
+                let cap = self
+                    .turn
+                    .ok_or_else(|| problem("vehicle", "no turn capability"))?;
+                let mut storage = mavguide_enhanced::Storage::default_size();
+                let mut g = Enhanced::new(*p, cap, storage.workspace())
+                    .map_err(|e| problem("guidance", format!("{e:?}")))?;
+                Ok(fly(&mut g, vehicle.as_mut()))
             }
-        })
+            (g, _) => Err(problem(
+                "sensor.kind",
+                format!("{} guidance cannot read this sensor", g.mode().name()),
+            )),
+        }
     }
 }
 

@@ -34,7 +34,7 @@ impl GuidanceMode {
     pub fn states(self) -> &'static [StateLabel] {
         match self {
             GuidanceMode::Thesis => &THESIS_STATES,
-            GuidanceMode::Enhanced => &[],
+            GuidanceMode::Enhanced => &mavguide_enhanced::ENHANCED_STATES,
         }
     }
 }

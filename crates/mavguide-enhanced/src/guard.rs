@@ -1,0 +1,160 @@
+//! The guard against inevitable collision states (Fraichard & Asama 2004): a command is flown
+//! only if, after it, the aircraft can still turn onto a full circle at its usable rate, left or
+//! right, that keeps the guard's margin from every wall it remembers. Such a circle can be flown
+//! for ever in a static city (the loiter circles that Schouwenaars, How & Feron (2004) use as
+//! the safe end of a fixed-wing aircraft's plans), so a flight that only ever takes commands
+//! with an escape left never meets a wall it has seen in time; and when no command keeps one,
+//! the escape found last step is flown.
+//!
+//! The prediction uses the vehicle's own turn capability (speed, usable rate, the lag of its
+//! yaw-rate response) through `TurnState::advanced`, sampled finely enough that no wall cell
+//! falls between two samples.
+
+use crate::map::LocalMap;
+use mavguide_core::{TurnCapability, TurnState, YawRate};
+
+/// Which way an escape turns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    /// Clockwise.
+    Right,
+    /// Counter-clockwise.
+    Left,
+}
+
+impl Side {
+    /// The sign of its yaw rate.
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Right => 1.0,
+            Side::Left => -1.0,
+        }
+    }
+
+    /// The other way.
+    pub fn other(self) -> Side {
+        match self {
+            Side::Right => Side::Left,
+            Side::Left => Side::Right,
+        }
+    }
+
+    /// The way a yaw rate turns (right for zero).
+    pub fn of(rate: f64) -> Side {
+        if rate < 0.0 {
+            Side::Left
+        } else {
+            Side::Right
+        }
+    }
+}
+
+/// How the guard predicts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GuardSettings {
+    /// The aircraft, with the rate the guidance may command.
+    pub cap: TurnCapability,
+    /// Seconds between predicted points.
+    pub sample_s: f64,
+    /// How long the checked command is held before the escape turn begins, s.
+    pub hold_s: f64,
+}
+
+/// True when holding `command` for `hold_s` from `state`, then turning `side` at the full
+/// usable rate through a whole circle, stays clear of every remembered wall.
+pub fn escape_is_clear(
+    map: &LocalMap<'_>,
+    state: TurnState,
+    command: YawRate,
+    side: Side,
+    g: &GuardSettings,
+) -> bool {
+    let rate = g.cap.usable_yaw_rate_rps;
+    // Settle into the turn (three lag time constants), then a full circle.
+    let turn_s = 2.0 * core::f64::consts::PI / rate + 3.0 * g.cap.yaw_lag_s;
+    let hold_steps = libm::ceil(g.hold_s / g.sample_s) as usize;
+    let turn_steps = libm::ceil(turn_s / g.sample_s) as usize;
+    let escape = YawRate::from_rps(side.sign() * rate);
+    let mut s = state;
+    for k in 0..hold_steps + turn_steps {
+        let cmd = if k < hold_steps { command } else { escape };
+        s = s.advanced(cmd, g.sample_s, &g.cap);
+        if map.is_near_point(s.position) {
+            return false;
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::Chunk;
+    use mavguide_core::{Heading, Vec2};
+    extern crate std;
+    use std::vec;
+
+    fn settings() -> GuardSettings {
+        GuardSettings {
+            cap: TurnCapability {
+                speed_mps: 10.0,
+                usable_yaw_rate_rps: 1.6,
+                yaw_lag_s: 0.04,
+            },
+            sample_s: 0.04,
+            hold_s: 0.0,
+        }
+    }
+
+    fn north() -> TurnState {
+        TurnState {
+            position: Vec2::new(0.0, 0.0),
+            heading: Heading::NORTH,
+            yaw_rate: YawRate::ZERO,
+        }
+    }
+
+    #[test]
+    fn a_wall_on_one_side_leaves_the_other_escape() {
+        let mut slots = vec![Chunk::EMPTY; 256];
+        let mut map = LocalMap::new(&mut slots, 1.5);
+        // A wall 8 m east, running north: the right circle (6.25 m radius, reaching 12.5 m
+        // east) meets it, the left one does not.
+        map.mark_segment(Vec2::new(8.0, -20.0), Vec2::new(8.0, 40.0));
+        let g = settings();
+        assert!(!escape_is_clear(
+            &map,
+            north(),
+            YawRate::ZERO,
+            Side::Right,
+            &g
+        ));
+        assert!(escape_is_clear(
+            &map,
+            north(),
+            YawRate::ZERO,
+            Side::Left,
+            &g
+        ));
+        // Held straight for 3 s first, the left circle still clears a wall 30 m ahead?
+        let mut slots2 = vec![Chunk::EMPTY; 256];
+        let mut ahead = LocalMap::new(&mut slots2, 1.5);
+        ahead.mark_segment(Vec2::new(-30.0, 30.0), Vec2::new(30.0, 30.0));
+        let hold = GuardSettings { hold_s: 3.0, ..g };
+        assert!(!escape_is_clear(
+            &ahead,
+            north(),
+            YawRate::ZERO,
+            Side::Left,
+            &hold
+        ));
+        let hold = GuardSettings { hold_s: 1.0, ..g };
+        assert!(escape_is_clear(
+            &ahead,
+            north(),
+            YawRate::ZERO,
+            Side::Left,
+            &hold
+        ));
+    }
+}
