@@ -505,3 +505,377 @@ fn many_vertex_ring_validates_quickly() {
     let o = w.obstacles()[0];
     assert!(close_deg(o.voronoi_a, 0.0), "{}", o.voronoi_a.degrees());
 }
+
+/// The polygons of the OGC validity tests: a 30 m square shell and holes, local metres.
+/// Every verdict below was confirmed once, offline, with shapely 2.2.0 (GEOS 3.14.1)
+/// `Polygon(shell, holes).is_valid` / `explain_validity` (the reason GEOS gives is in each
+/// comment); the tests themselves need no Python.
+fn ogc_shell() -> Vec<(f64, f64)> {
+    square(0.0, 0.0, 30.0)
+}
+
+/// Rings as (east, north) pairs, outer first.
+type Rings = Vec<Vec<(f64, f64)>>;
+
+fn ogc_valid() -> Vec<(&'static str, Rings)> {
+    let s = ogc_shell;
+    vec![
+        // Valid Geometry (all of these).
+        (
+            "hole vertex on a shell vertex",
+            vec![s(), vec![(0.0, 0.0), (10.0, 5.0), (5.0, 10.0)]],
+        ),
+        (
+            "hole vertex on a shell edge",
+            vec![
+                s(),
+                vec![(15.0, 0.0), (20.0, 5.0), (15.0, 10.0), (10.0, 5.0)],
+            ],
+        ),
+        (
+            "two holes vertex on vertex",
+            vec![
+                s(),
+                vec![(5.0, 15.0), (10.0, 10.0), (15.0, 15.0), (10.0, 20.0)],
+                vec![(15.0, 15.0), (20.0, 10.0), (25.0, 15.0), (20.0, 20.0)],
+            ],
+        ),
+        (
+            "hole vertex on another hole's edge",
+            vec![
+                s(),
+                square(5.0, 5.0, 10.0),
+                vec![(15.0, 10.0), (20.0, 5.0), (20.0, 15.0)],
+            ],
+        ),
+        (
+            "a tree of touches: shell-hole-hole, shell-hole",
+            vec![
+                s(),
+                vec![(15.0, 0.0), (20.0, 5.0), (15.0, 10.0), (10.0, 5.0)],
+                vec![(15.0, 10.0), (20.0, 15.0), (15.0, 20.0), (10.0, 15.0)],
+                vec![(0.0, 25.0), (5.0, 22.0), (5.0, 28.0)],
+            ],
+        ),
+        (
+            "two holes and the shell at one corner",
+            vec![
+                s(),
+                vec![(0.0, 0.0), (10.0, 2.0), (10.0, 8.0)],
+                vec![(0.0, 0.0), (2.0, 10.0), (8.0, 10.0)],
+            ],
+        ),
+        (
+            "three holes at one point",
+            vec![
+                s(),
+                vec![(15.0, 15.0), (25.0, 12.0), (25.0, 18.0)],
+                vec![(15.0, 15.0), (10.0, 25.0), (5.0, 20.0)],
+                vec![(15.0, 15.0), (5.0, 10.0), (10.0, 5.0)],
+            ],
+        ),
+    ]
+}
+
+/// (name, rings, the ring named in the error, words the error must contain).
+type Invalid = (&'static str, Rings, usize, &'static str);
+
+fn ogc_invalid() -> Vec<Invalid> {
+    let s = ogc_shell;
+    vec![
+        // Interior is disconnected [30 15]
+        (
+            "a hole touching the shell at two points",
+            vec![
+                s(),
+                vec![(0.0, 15.0), (15.0, 5.0), (30.0, 15.0), (15.0, 25.0)],
+            ],
+            1,
+            "ring 1 and ring 0 touch at 2 points",
+        ),
+        // Interior is disconnected [15 20]
+        (
+            "a hole touching the shell at two shell vertices",
+            vec![
+                vec![
+                    (0.0, 0.0),
+                    (30.0, 0.0),
+                    (30.0, 30.0),
+                    (15.0, 20.0),
+                    (0.0, 30.0),
+                ],
+                vec![(15.0, 20.0), (20.0, 10.0), (30.0, 0.0), (10.0, 10.0)],
+            ],
+            1,
+            "touch at 2 points",
+        ),
+        // Interior is disconnected [15 15]
+        (
+            "a chain shell-hole-hole-shell",
+            vec![
+                s(),
+                vec![(0.0, 15.0), (8.0, 10.0), (15.0, 15.0), (8.0, 20.0)],
+                vec![(15.0, 15.0), (22.0, 10.0), (30.0, 15.0), (22.0, 20.0)],
+            ],
+            2,
+            "rings 0, 1, 2 touch one another in a closed chain",
+        ),
+        // Interior is disconnected [15 15]
+        (
+            "a ring of four holes",
+            vec![
+                s(),
+                square(5.0, 10.0, 5.0),
+                square(10.0, 15.0, 5.0),
+                square(15.0, 10.0, 5.0),
+                square(10.0, 5.0, 5.0),
+            ],
+            4,
+            "rings 1, 2, 3, 4 touch one another in a closed chain",
+        ),
+        // Self-intersection [0 20]
+        (
+            "a hole sharing a piece of the shell's wall",
+            vec![s(), square(0.0, 10.0, 10.0)],
+            1,
+            "share a piece of wall",
+        ),
+        // Self-intersection [15 15]
+        (
+            "two holes sharing an edge",
+            vec![s(), square(5.0, 5.0, 10.0), square(15.0, 5.0, 10.0)],
+            2,
+            "share a piece of wall",
+        ),
+        // Self-intersection [15 12]
+        (
+            "two holes sharing part of an edge",
+            vec![
+                s(),
+                square(5.0, 5.0, 10.0),
+                vec![(15.0, 8.0), (25.0, 8.0), (25.0, 12.0), (15.0, 12.0)],
+            ],
+            2,
+            "share a piece of wall",
+        ),
+        // Self-intersection [5 10]
+        (
+            "a hole crossing the shell",
+            vec![square(0.0, 0.0, 10.0), square(5.0, 5.0, 10.0)],
+            1,
+            "cross",
+        ),
+        // Self-intersection [10 15]
+        (
+            "two holes crossing",
+            vec![s(), square(5.0, 5.0, 10.0), square(10.0, 10.0, 10.0)],
+            2,
+            "cross",
+        ),
+        // Self-intersection [30 30]
+        (
+            "a hole crossing the shell through vertices only",
+            vec![
+                s(),
+                vec![(20.0, 20.0), (30.0, 30.0), (35.0, 25.0), (30.0, 20.0)],
+            ],
+            1,
+            "ring 1 and ring 0 cross at east 30.0, north 30.0",
+        ),
+        // Hole lies outside shell [30 15]
+        (
+            "a hole outside the shell touching it",
+            vec![s(), vec![(30.0, 15.0), (40.0, 10.0), (40.0, 20.0)]],
+            1,
+            "not inside the outer ring",
+        ),
+        // Holes are nested [5 5]
+        (
+            "a hole inside another, touching it",
+            vec![
+                s(),
+                square(5.0, 5.0, 20.0),
+                vec![(5.0, 5.0), (15.0, 10.0), (10.0, 15.0)],
+            ],
+            2,
+            "inside another hole (ring 1)",
+        ),
+        // Holes are nested [10 10]
+        (
+            "a hole inside another",
+            vec![s(), square(5.0, 5.0, 20.0), square(10.0, 10.0, 5.0)],
+            2,
+            "inside another hole (ring 1)",
+        ),
+        // Ring Self-intersection [5 5]
+        (
+            "a shell touching itself",
+            vec![vec![
+                (0.0, 0.0),
+                (10.0, 0.0),
+                (5.0, 5.0),
+                (10.0, 10.0),
+                (0.0, 10.0),
+                (5.0, 5.0),
+            ]],
+            0,
+            "self-intersecting ring",
+        ),
+        // Ring Self-intersection [15 10]
+        (
+            "a hole touching itself",
+            vec![
+                s(),
+                vec![
+                    (10.0, 5.0),
+                    (15.0, 10.0),
+                    (20.0, 5.0),
+                    (20.0, 15.0),
+                    (15.0, 10.0),
+                    (10.0, 15.0),
+                ],
+            ],
+            1,
+            "self-intersecting ring",
+        ),
+    ]
+}
+
+#[test]
+fn rings_touching_at_single_points_are_valid_as_in_ogc() {
+    for (name, rings) in ogc_valid() {
+        // Any ring order and orientation.
+        let mut reversed = rings.clone();
+        reversed[1..].reverse();
+        for r in reversed.iter_mut().step_by(2) {
+            r.reverse();
+        }
+        for rings in [rings.clone(), reversed] {
+            let holes = rings.len() - 1;
+            let (w, warn) = World::build(vec![poly(0, rings)], &BuildOptions::default())
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert!(warn.is_empty(), "{name}: {warn:?}");
+            assert_eq!(w.stats().holes, holes, "{name}");
+        }
+    }
+}
+
+#[test]
+fn rings_that_ogc_rejects_stay_rejected() {
+    for (name, rings, ring, words) in ogc_invalid() {
+        let e = World::build(vec![poly(3, rings)], &BuildOptions::default()).expect_err(name);
+        assert_eq!((e.feature, e.ring), (Some(3), Some(ring)), "{name}: {e}");
+        assert!(e.problem.contains(words), "{name}: {e}");
+    }
+}
+
+#[test]
+fn a_hole_touching_the_shell_builds_walls_voronoi_corners_and_contains() {
+    // A diamond courtyard touching the south wall at (15, 0), a point inside the shell's edge.
+    let diamond = vec![(15.0, 0.0), (20.0, 5.0), (15.0, 10.0), (10.0, 5.0)];
+    let (w, _) = build(vec![poly(2, vec![square(0.0, 0.0, 30.0), diamond])]);
+    let o = w.obstacles();
+    assert_eq!(o.len(), 8);
+    // The shell's walls are as without the hole: diagonal outward at the corners.
+    check_square_voronoi(&w, 0..4, v(15.0, 15.0), false);
+    // The courtyard's walls: the touch vertex's Voronoi vector points into the courtyard.
+    let touch = o[4..].iter().find(|o| o.a == v(15.0, 0.0)).unwrap();
+    assert!(
+        close_deg(touch.voronoi_a, 0.0),
+        "{}",
+        touch.voronoi_a.degrees()
+    );
+    for o in &o[4..] {
+        for (p, h) in [(o.a, o.voronoi_a), (o.b, o.voronoi_b)] {
+            assert!(
+                h.separation(Heading::bearing(p, v(15.0, 5.0))) < 1e-9,
+                "{p:?}"
+            );
+        }
+    }
+    // 90 deg of courtyard at each diamond vertex: 4 inside corners; the shell's 4 outside.
+    let s = w.stats();
+    assert_eq!((s.inside_corners, s.outside_corners), (4, 4));
+    // The building is on both sides of the touch point, the courtyard above it.
+    assert_eq!(w.contains(v(14.0, 0.5)), Some(2));
+    assert_eq!(w.contains(v(16.0, 0.5)), Some(2));
+    assert_eq!(w.contains(v(15.0, 1.0)), None);
+    assert_eq!(w.contains(v(15.0, 5.0)), None);
+    assert_eq!(w.contains(v(15.0, -1.0)), None);
+    // Two walls meet at the touch point: the shell's south wall and the courtyard's corner.
+    let (id, d) = w.nearest_wall(v(15.0, 0.0)).unwrap();
+    assert_eq!((id, d), (ObstacleId(0), 0.0));
+    let near: Vec<u32> = w
+        .candidates_within(v(15.0, 0.0), 0.1)
+        .map(|(id, _)| id.0)
+        .collect();
+    assert!(
+        near.contains(&0) && near.iter().filter(|&&i| i >= 4).count() == 2,
+        "{near:?}"
+    );
+}
+
+#[test]
+fn many_touching_holes_validate_quickly() {
+    // 10 000 diamond courtyards in 100 columns, each column a chain of diamonds touching
+    // vertex to vertex and, at its foot, the south wall (a tree of touches), in a shell of
+    // 20 000 vertices. (GEOS agrees: valid; and "Interior is disconnected" once a chain also
+    // touches the north wall.)
+    let (cols, rows) = (100, 100);
+    let size = 10.0;
+    let (we, wn) = (cols as f64 * size, rows as f64 * size + 5.0);
+    let mut shell = Vec::new();
+    for k in 0..5000 {
+        shell.push(v(we * k as f64 / 5000.0, 0.0));
+    }
+    for k in 0..5000 {
+        shell.push(v(we, wn * k as f64 / 5000.0));
+    }
+    for k in 0..5000 {
+        shell.push(v(we - we * k as f64 / 5000.0, wn));
+    }
+    for k in 0..5000 {
+        shell.push(v(0.0, wn - wn * k as f64 / 5000.0));
+    }
+    let mut rings = vec![shell];
+    for i in 0..cols {
+        for j in 0..rows {
+            let (e, n) = (i as f64 * size + size / 2.0, j as f64 * size);
+            rings.push(vec![
+                v(e, n),
+                v(e + 3.0, n + size / 2.0),
+                v(e, n + size),
+                v(e - 3.0, n + size / 2.0),
+            ]);
+        }
+    }
+    let start = std::time::Instant::now();
+    let (w, _) = World::build(
+        vec![MapFeature {
+            index: 0,
+            part: 0,
+            geometry: MapGeometry::Polygon(rings.clone()),
+        }],
+        &BuildOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(w.stats().holes, cols * rows);
+    assert!(
+        start.elapsed().as_secs_f64() < 20.0,
+        "{:?}",
+        start.elapsed()
+    );
+    // The same chains reaching the north wall too cut the interior: rejected.
+    let last = rings.len() - 1;
+    rings[last][2] = v(rings[last][2].east, wn);
+    let e = World::build(
+        vec![MapFeature {
+            index: 0,
+            part: 0,
+            geometry: MapGeometry::Polygon(rings),
+        }],
+        &BuildOptions::default(),
+    )
+    .unwrap_err();
+    assert!(e.problem.contains("closed chain"), "{e}");
+}

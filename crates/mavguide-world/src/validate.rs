@@ -3,9 +3,12 @@
 //! Consecutive duplicate points (and a closing point equal to the first) are dropped silently;
 //! everything else that would make a wall or a Voronoi vector ill-defined is an error.
 
-use mavguide_core::geometry::{point_segment_distance, segments_intersect};
+use std::collections::{HashMap, HashSet};
+
+use geo::kernels::{Kernel, Orientation, RobustKernel};
+use geo::Coord;
 use mavguide_core::Vec2;
-use rstar::primitives::{GeomWithData, Line};
+use rstar::primitives::{GeomWithData, Line, Rectangle};
 use rstar::{RTree, AABB};
 
 use crate::voronoi::signed_area;
@@ -102,25 +105,6 @@ fn folds_back(p: Vec2, v: Vec2, q: Vec2) -> bool {
     u.cross(w).abs() <= 1e-12 * u.norm() * w.norm() && u.dot(w) > 0.0
 }
 
-/// A point where two intersecting segments meet (the crossing point, or a touching endpoint).
-fn meeting_point(p0: Vec2, p1: Vec2, q0: Vec2, q1: Vec2) -> (Vec2, bool) {
-    let (r, s) = (p1 - p0, q1 - q0);
-    let denom = r.cross(s);
-    if denom != 0.0 {
-        let t = (q0 - p0).cross(s) / denom;
-        let u = (q0 - p0).cross(r) / denom;
-        if t > 0.0 && t < 1.0 && u > 0.0 && u < 1.0 {
-            return (p0 + r * t, true);
-        }
-    }
-    for (c, a, b) in [(q0, p0, p1), (q1, p0, p1), (p0, q0, q1), (p1, q0, q1)] {
-        if point_segment_distance(c, a, b) == 0.0 {
-            return (c, false);
-        }
-    }
-    (p0 + r * 0.5, false)
-}
-
 /// Crossing-number point-in-ring test (points exactly on the boundary may go either way).
 pub(crate) fn point_in_ring(p: Vec2, ring: &[Vec2]) -> bool {
     let mut inside = false;
@@ -139,10 +123,133 @@ pub(crate) fn point_in_ring(p: Vec2, ring: &[Vec2]) -> bool {
     inside
 }
 
-/// Validates a polygon's cleaned rings (0 = outer, 1.. = holes): no fold-backs, no zero area,
-/// no edge of any ring touching or crossing a non-adjacent edge of any ring (found with an
-/// R-tree over all the polygon's edges, so O(n log n) for ordinary rings), every hole inside the
-/// outer ring and outside every other hole. Errors carry the ring index.
+/// Exact orientation of `r` about the directed line `p` -> `q` (robust predicates, as GEOS
+/// uses): `1` left (counter-clockwise), `-1` right, `0` collinear.
+fn orient(p: Vec2, q: Vec2, r: Vec2) -> i8 {
+    let c = |v: Vec2| Coord {
+        x: v.east,
+        y: v.north,
+    };
+    match RobustKernel::orient2d(c(p), c(q), c(r)) {
+        Orientation::CounterClockwise => 1,
+        Orientation::Clockwise => -1,
+        Orientation::Collinear => 0,
+    }
+}
+
+/// Lexicographic (east, then north) order: along a line, the order of its points.
+fn lex_lt(a: Vec2, b: Vec2) -> bool {
+    (a.east, a.north) < (b.east, b.north)
+}
+
+/// How two closed segments meet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Meet {
+    /// Their interiors cross at one point (approximate: for messages).
+    Cross(Vec2),
+    /// They share exactly one point, an endpoint of one of them (or of both).
+    Touch(Vec2),
+    /// They are collinear and share a piece of positive length, from one point to the other.
+    Overlap(Vec2, Vec2),
+}
+
+/// How the segments `p0`-`p1` and `q0`-`q1` meet, if they do, decided with exact predicates.
+fn meet(p0: Vec2, p1: Vec2, q0: Vec2, q1: Vec2) -> Option<Meet> {
+    let (o1, o2) = (orient(p0, p1, q0), orient(p0, p1, q1));
+    let (o3, o4) = (orient(q0, q1, p0), orient(q0, q1, p1));
+    if o1 * o2 > 0 || o3 * o4 > 0 {
+        return None;
+    }
+    if o1 == 0 && o2 == 0 {
+        // Collinear: compare along the line.
+        let (lp, hp) = if lex_lt(p1, p0) { (p1, p0) } else { (p0, p1) };
+        let (lq, hq) = if lex_lt(q1, q0) { (q1, q0) } else { (q0, q1) };
+        let lo = if lex_lt(lp, lq) { lq } else { lp };
+        let hi = if lex_lt(hp, hq) { hp } else { hq };
+        return if lex_lt(lo, hi) {
+            Some(Meet::Overlap(lo, hi))
+        } else if lo == hi {
+            Some(Meet::Touch(lo))
+        } else {
+            None
+        };
+    }
+    // Not collinear: they meet at one point, which is an endpoint if any orientation is 0.
+    let at = if o1 == 0 {
+        q0
+    } else if o2 == 0 {
+        q1
+    } else if o3 == 0 {
+        p0
+    } else if o4 == 0 {
+        p1
+    } else {
+        let (r, s) = (p1 - p0, q1 - q0);
+        return Some(Meet::Cross(p0 + r * ((q0 - p0).cross(s) / r.cross(s))));
+    };
+    Some(Meet::Touch(at))
+}
+
+/// Whether the ray from `p` toward `x` lies strictly inside the sector swept counter-clockwise
+/// from the ray toward `a1` to the ray toward `a2` (`x` on neither of those rays).
+fn in_sector(p: Vec2, a1: Vec2, a2: Vec2, x: Vec2) -> bool {
+    match orient(p, a1, a2) {
+        1 => orient(p, a1, x) > 0 && orient(p, a2, x) < 0,
+        -1 => !(orient(p, a2, x) > 0 && orient(p, a1, x) < 0),
+        _ => orient(p, a1, x) > 0, // a straight angle: the half-plane on the left of p -> a1
+    }
+}
+
+/// Where a touch point lies on one ring: at its vertex `i`, or inside its edge `k`.
+#[derive(Clone, Copy, Debug)]
+enum OnRing {
+    Vertex(usize),
+    Edge(usize),
+}
+
+/// Two rings meeting at exactly one point `at` (as far as these two edges go).
+#[derive(Clone, Copy, Debug)]
+struct Touch {
+    at: Vec2,
+    a: (usize, OnRing),
+    b: (usize, OnRing),
+}
+
+/// A point's exact bits (-0 as +0), for sets of points.
+fn key(p: Vec2) -> (u64, u64) {
+    ((p.east + 0.0).to_bits(), (p.north + 0.0).to_bits())
+}
+
+fn fmt_points(pts: &[Vec2]) -> String {
+    const SHOWN: usize = 6;
+    let mut s: Vec<String> = pts.iter().take(SHOWN).map(|&p| fmt_point(p)).collect();
+    if pts.len() > SHOWN {
+        s.push(format!("and {} more", pts.len() - SHOWN));
+    }
+    s.join("; ")
+}
+
+fn find_root(parent: &mut [usize], mut i: usize) -> usize {
+    while parent[i] != i {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    i
+}
+
+/// Validates a polygon's cleaned rings (0 = outer, 1.. = holes) as OGC Simple Features (GEOS's
+/// `is_valid`) does. Errors carry the ring index. Rejected:
+/// - a ring folding back onto itself, or of zero area;
+/// - a ring touching or crossing itself (edges found with an R-tree over all the polygon's
+///   edges, so O(n log n) for ordinary rings; all predicates exact);
+/// - two rings crossing (also through a vertex), or sharing a piece of wall of positive length;
+/// - rings touching so that the interior is no longer connected: in the graph of rings and the
+///   points where they touch, a cycle (a hole touching the shell at two points, or a chain of
+///   holes touching each other and the shell at both ends, or a ring of holes);
+/// - a hole not inside the outer ring, or inside another hole.
+///
+/// Accepted: rings touching at single points (a vertex on a vertex or on an edge), any number,
+/// as long as the interior stays connected.
 pub(crate) fn check_polygon(rings: &[Chain]) -> Result<(), (usize, String)> {
     for (r, ring) in rings.iter().enumerate() {
         let n = ring.pts.len();
@@ -167,7 +274,8 @@ pub(crate) fn check_polygon(rings: &[Chain]) -> Result<(), (usize, String)> {
         }
     }
 
-    // (ring, edge index in the cleaned ring)
+    // 1. Every pair of edges that meet: within a ring (unless adjacent) an error; between two
+    //    rings an error if they cross or overlap, else a touch point, kept for 2-4.
     let mut edges: Vec<RingEdge> = Vec::new();
     for (r, ring) in rings.iter().enumerate() {
         let n = ring.pts.len();
@@ -184,11 +292,22 @@ pub(crate) fn check_polygon(rings: &[Chain]) -> Result<(), (usize, String)> {
         let ring = &rings[r].pts;
         (ring[k], ring[(k + 1) % ring.len()])
     };
+    let on_ring = |(r, k): (usize, usize), at: Vec2| {
+        let n = rings[r].pts.len();
+        if rings[r].pts[k] == at {
+            OnRing::Vertex(k)
+        } else if rings[r].pts[(k + 1) % n] == at {
+            OnRing::Vertex((k + 1) % n)
+        } else {
+            OnRing::Edge(k)
+        }
+    };
+    let mut touches: Vec<Touch> = Vec::new();
     for e in &edges {
         let (r1, k1) = e.data;
         let (p0, p1) = seg(e.data);
         let env = AABB::from_corners(e.geom().from, e.geom().to);
-        let mut first: Option<(usize, usize)> = None;
+        let mut first: Option<((usize, usize), Meet)> = None;
         for c in tree.locate_in_envelope_intersecting(&env) {
             let (r2, k2) = c.data;
             if (r2, k2) <= (r1, k1) {
@@ -201,30 +320,50 @@ pub(crate) fn check_polygon(rings: &[Chain]) -> Result<(), (usize, String)> {
                 }
             }
             let (q0, q1) = seg(c.data);
-            if segments_intersect(p0, p1, q0, q1) && first.is_none_or(|f| (r2, k2) < f) {
-                first = Some((r2, k2));
+            let Some(m) = meet(p0, p1, q0, q1) else {
+                continue;
+            };
+            match m {
+                Meet::Touch(at) if r1 != r2 => touches.push(Touch {
+                    at,
+                    a: (r1, on_ring(e.data, at)),
+                    b: (r2, on_ring(c.data, at)),
+                }),
+                _ if first.is_none_or(|(f, _)| (r2, k2) < f) => first = Some(((r2, k2), m)),
+                _ => {}
             }
         }
-        if let Some((r2, k2)) = first {
-            let (q0, q1) = seg((r2, k2));
-            let (at, crossing) = meeting_point(p0, p1, q0, q1);
-            let verb = if crossing { "cross" } else { "touch" };
+        if let Some(((r2, k2), m)) = first {
             let (e1, e2) = (rings[r1].orig[k1], rings[r2].orig[k2]);
+            let (verb, at) = match m {
+                Meet::Cross(at) => ("cross", fmt_point(at)),
+                Meet::Touch(at) => ("touch", fmt_point(at)),
+                Meet::Overlap(a, b) => (
+                    "overlap",
+                    format!("from {} to {}", fmt_point(a), fmt_point(b)),
+                ),
+            };
             if r1 == r2 {
+                let at = if matches!(m, Meet::Overlap(..)) {
+                    at
+                } else {
+                    format!("at {at}")
+                };
                 return Err((
                     r1,
-                    format!(
-                        "self-intersecting ring (edges {e1} and {e2} {verb} at {})",
-                        fmt_point(at)
-                    ),
+                    format!("self-intersecting ring (edges {e1} and {e2} {verb} {at})"),
                 ));
             }
             return Err((
                 r2,
-                format!(
-                    "ring {r2} and ring {r1} {verb} (edge {e2} of ring {r2} and edge {e1} of ring {r1} at {})",
-                    fmt_point(at)
-                ),
+                match m {
+                    Meet::Overlap(..) => format!(
+                        "ring {r2} and ring {r1} share a piece of wall (edge {e2} of ring {r2} and edge {e1} of ring {r1} overlap {at}; rings may touch only at single points)"
+                    ),
+                    _ => format!(
+                        "ring {r2} and ring {r1} {verb} (edge {e2} of ring {r2} and edge {e1} of ring {r1} at {at})"
+                    ),
+                },
             ));
         }
     }
@@ -236,19 +375,187 @@ pub(crate) fn check_polygon(rings: &[Chain]) -> Result<(), (usize, String)> {
         }
     }
 
-    // Rings no longer meet, so one vertex tells which side of another ring a ring lies on.
-    for h in 1..rings.len() {
-        let p = rings[h].pts[0];
-        if !point_in_ring(p, &rings[0].pts) {
+    // 2. Each touch once per pair of rings and point; rings meeting at a single point may still
+    //    cross there (one passing through the other's vertex).
+    let mut seen = HashSet::new();
+    touches.retain(|t| seen.insert((key(t.at), t.a.0, t.b.0)));
+    let around = |(r, on): (usize, OnRing)| {
+        let pts = &rings[r].pts;
+        let n = pts.len();
+        match on {
+            OnRing::Vertex(i) => (pts[(i + n - 1) % n], pts[(i + 1) % n]),
+            OnRing::Edge(k) => (pts[k], pts[(k + 1) % n]),
+        }
+    };
+    for t in &touches {
+        let (a1, a2) = around(t.a);
+        let (x1, x2) = around(t.b);
+        if in_sector(t.at, a1, a2, x1) != in_sector(t.at, a1, a2, x2) {
+            let (ra, rb) = (t.a.0.min(t.b.0), t.a.0.max(t.b.0));
+            return Err((
+                rb,
+                format!(
+                    "ring {rb} and ring {ra} cross at {} (one passes through a vertex of the other)",
+                    fmt_point(t.at)
+                ),
+            ));
+        }
+    }
+
+    // 3. The interior is connected unless the rings and their touch points make a cycle.
+    //    Nodes: rings 0..R, then touch points; an edge joins a point to each ring through it.
+    let nr = rings.len();
+    let mut point_id: HashMap<(u64, u64), usize> = HashMap::new();
+    let mut points: Vec<Vec2> = Vec::new();
+    let mut parent: Vec<usize> = (0..nr).collect();
+    let mut adjacent: Vec<Vec<usize>> = vec![Vec::new(); nr];
+    let mut linked = HashSet::new();
+    for t in &touches {
+        let pid = *point_id.entry(key(t.at)).or_insert_with(|| {
+            points.push(t.at);
+            parent.push(parent.len());
+            adjacent.push(Vec::new());
+            parent.len() - 1
+        });
+        for ring in [t.a.0, t.b.0] {
+            if !linked.insert((pid, ring)) {
+                continue;
+            }
+            let (x, y) = (find_root(&mut parent, ring), find_root(&mut parent, pid));
+            if x == y {
+                return Err(disconnected(&adjacent, nr, &points, ring, pid));
+            }
+            parent[x] = y;
+            adjacent[ring].push(pid);
+            adjacent[pid].push(ring);
+        }
+    }
+
+    // 4. Rings now meet at most once per pair, without crossing: one vertex away from that
+    //    point tells which side of another ring a ring lies on.
+    let mut touch_of: HashMap<(usize, usize), Vec2> = HashMap::new();
+    for t in &touches {
+        touch_of.insert((t.a.0.min(t.b.0), t.a.0.max(t.b.0)), t.at);
+    }
+    let probe = |h: usize, g: usize| {
+        let pts = &rings[h].pts;
+        match touch_of.get(&(h.min(g), h.max(g))) {
+            Some(&at) if at == pts[0] => pts[1],
+            _ => pts[0],
+        }
+    };
+    let x_max = tree.root().envelope().upper()[0];
+    let inside = |p: Vec2, r: usize| {
+        let ray = AABB::from_corners([p.east, p.north], [x_max, p.north]);
+        let mut inside = false;
+        for e in tree.locate_in_envelope_intersecting(&ray) {
+            if e.data.0 != r {
+                continue;
+            }
+            let (a, b) = seg(e.data);
+            let (lo, hi) = if a.north <= b.north { (a, b) } else { (b, a) };
+            if lo.north <= p.north && p.north < hi.north && orient(lo, hi, p) > 0 {
+                inside = !inside;
+            }
+        }
+        inside
+    };
+    let hole_boxes: RTree<GeomWithData<Rectangle<[f64; 2]>, usize>> = RTree::bulk_load(
+        (1..nr)
+            .map(|h| {
+                let env = ring_box(&rings[h].pts);
+                GeomWithData::new(Rectangle::from_aabb(env), h)
+            })
+            .collect(),
+    );
+    for (h, hole) in rings.iter().enumerate().skip(1) {
+        if !inside(probe(h, 0), 0) {
             return Err((h, "hole is not inside the outer ring (ring 0)".to_string()));
         }
-        for (g, other) in rings.iter().enumerate().skip(1) {
-            if g != h && point_in_ring(p, &other.pts) {
+        let pts = &hole.pts;
+        let mut around: Vec<usize> = [pts[0], pts[1]]
+            .iter()
+            .flat_map(|p| hole_boxes.locate_all_at_point(&[p.east, p.north]))
+            .map(|b| b.data)
+            .filter(|&g| g != h)
+            .collect();
+        around.sort_unstable();
+        around.dedup();
+        for g in around {
+            if inside(probe(h, g), g) {
                 return Err((h, format!("hole lies inside another hole (ring {g})")));
             }
         }
     }
     Ok(())
+}
+
+/// The bounding box of a ring's points.
+fn ring_box(pts: &[Vec2]) -> AABB<[f64; 2]> {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in pts {
+        lo = [lo[0].min(p.east), lo[1].min(p.north)];
+        hi = [hi[0].max(p.east), hi[1].max(p.north)];
+    }
+    AABB::from_corners(lo, hi)
+}
+
+/// The error for the cycle closed by joining `ring` to touch point node `pid` (`adjacent`: the
+/// forest so far; nodes below `nr` are rings, the rest touch points).
+fn disconnected(
+    adjacent: &[Vec<usize>],
+    nr: usize,
+    points: &[Vec2],
+    ring: usize,
+    pid: usize,
+) -> (usize, String) {
+    // The path from pid back to ring in the forest, by breadth-first search.
+    let mut from = vec![usize::MAX; adjacent.len()];
+    let mut queue = std::collections::VecDeque::from([pid]);
+    from[pid] = pid;
+    while let Some(u) = queue.pop_front() {
+        if u == ring {
+            break;
+        }
+        for &w in &adjacent[u] {
+            if from[w] == usize::MAX {
+                from[w] = u;
+                queue.push_back(w);
+            }
+        }
+    }
+    let mut cycle = vec![ring];
+    let mut u = ring;
+    while u != pid && from[u] != usize::MAX {
+        u = from[u];
+        cycle.push(u);
+    }
+    let mut ring_ids: Vec<usize> = cycle.iter().copied().filter(|&u| u < nr).collect();
+    let at: Vec<Vec2> = cycle
+        .iter()
+        .filter(|&&u| u >= nr)
+        .map(|&u| points[u - nr])
+        .collect();
+    ring_ids.sort_unstable();
+    ring_ids.dedup();
+    let worst = *ring_ids.last().expect("a cycle has rings");
+    let message = if ring_ids.len() == 2 {
+        format!(
+            "ring {} and ring {} touch at {} points ({}), which cuts the polygon's interior in two (rings may touch only where the interior stays connected)",
+            ring_ids[1],
+            ring_ids[0],
+            at.len(),
+            fmt_points(&at)
+        )
+    } else {
+        let names: Vec<String> = ring_ids.iter().map(|r| r.to_string()).collect();
+        format!(
+            "rings {} touch one another in a closed chain (at {}), which cuts off part of the polygon's interior (rings may touch only where the interior stays connected)",
+            names.join(", "),
+            fmt_points(&at)
+        )
+    };
+    (worst, message)
 }
 
 /// Validates a cleaned free-standing wall: no interior vertex where it folds back on itself.
