@@ -214,3 +214,83 @@ fn a_declared_area_is_read_from_the_collection_properties() {
     let e = mavguide_maps::parse_geojson(&bad, &Default::default()).unwrap_err();
     assert!(e.to_string().contains("mavguide.area"), "{e}");
 }
+
+/// A local-frame collection of one polygon per ring list (JSON arrays).
+fn local_polygons(polygons: &[&str]) -> String {
+    let features: Vec<String> = polygons
+        .iter()
+        .map(|rings| {
+            format!(
+                r#"{{"type":"Feature","properties":{{}},"geometry":{{"type":"Polygon","coordinates":{rings}}}}}"#
+            )
+        })
+        .collect();
+    format!(
+        r#"{{"type":"FeatureCollection","frame":"local","features":[{}]}}"#,
+        features.join(",")
+    )
+}
+
+#[test]
+fn courtyards_touching_at_a_point_load_as_ogc_allows() {
+    // (Verdicts as GEOS's is_valid; see mavguide-world's tests.)
+    let shell = "[0,0],[30,0],[30,30],[0,30],[0,0]";
+    let text = local_polygons(&[
+        "[[[50,0],[60,0],[60,10],[50,10]]]",
+        // A courtyard touching the south wall at a point of its edge.
+        &format!("[[{shell}],[[15,0],[20,5],[15,10],[10,5],[15,0]]]"),
+        // Two courtyards touching each other at a vertex, in a block further east.
+        "[[[100,0],[130,0],[130,30],[100,30],[100,0]],[[105,15],[110,10],[115,15],[110,20],[105,15]],[[115,15],[120,10],[125,15],[120,20],[115,15]]]",
+    ]);
+    let path = write("touching.geojson", &text);
+    let m = load_map(&path, &MapOptions::default()).unwrap();
+    assert_eq!((m.world.stats().buildings, m.world.stats().holes), (3, 3));
+    assert_eq!(m.world.contains(Vec2::new(15.0, 5.0)), None, "courtyard");
+    assert_eq!(m.world.contains(Vec2::new(14.0, 0.5)), Some(1));
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+
+    // A courtyard touching the shell at two points cuts the block in two: rejected, named.
+    let text = local_polygons(&[
+        "[[[50,0],[60,0],[60,10],[50,10]]]",
+        &format!("[[{shell}],[[0,15],[15,5],[30,15],[15,25],[0,15]]]"),
+    ]);
+    let path = write("cut-in-two.geojson", &text);
+    let e = load_map(&path, &MapOptions::default()).unwrap_err();
+    assert!(matches!(e, MapFileError::Invalid { .. }), "{e:?}");
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with(&format!(
+            "{}: feature 1, ring 1: ring 1 and ring 0 touch at 2 points",
+            path.display()
+        )),
+        "{msg}"
+    );
+    // ... and so does one sharing a piece of wall with it.
+    let text = local_polygons(&[&format!(
+        "[[{shell}],[[0,10],[10,10],[10,20],[0,20],[0,10]]]"
+    )]);
+    let e = parse_geojson(&text, &MapOptions::default()).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("feature 0, ring 1: ring 1 and ring 0 share a piece of wall"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_dissolved_wgs84_block_with_courtyards_touching_at_shared_vertices_loads() {
+    // As shapely's unary_union writes a perimeter block: the courtyards touch the shell and each
+    // other at vertices they share, which the projection keeps identical.
+    let text = r#"{"type":"FeatureCollection","features":[{"type":"Feature","properties":{},
+      "geometry":{"type":"Polygon","coordinates":[
+        [[24.9400,60.1650],[24.9410,60.1650],[24.9410,60.1655],[24.9400,60.1655],[24.9400,60.1650]],
+        [[24.9400,60.1650],[24.9403,60.1651],[24.9402,60.1652],[24.9400,60.1650]],
+        [[24.9405,60.1652],[24.9407,60.1651],[24.9408,60.1653],[24.9405,60.1652]],
+        [[24.9405,60.1652],[24.9404,60.1654],[24.9403,60.1653],[24.9405,60.1652]]]}}]}"#;
+    let m = parse_geojson(text, &MapOptions::default()).unwrap();
+    let s = m.world.stats();
+    assert_eq!((s.buildings, s.holes), (1, 3));
+    // The shell's corner is the first courtyard's vertex too.
+    let corner = m.world.obstacles()[0].a;
+    assert!(m.world.obstacles()[4..].iter().any(|o| o.a == corner));
+}
