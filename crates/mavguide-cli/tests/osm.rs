@@ -52,6 +52,19 @@ fn check_and_run_read_osm_files_directly() {
     ]);
     let n = v["buildings"].as_u64().unwrap();
     assert!(n > 0 && n < 62, "{n}");
+    // A bbox wider than the data (the whole world) keeps it all, projected about the data.
+    let whole = json(&["check", extract().to_str().unwrap(), "--json"]);
+    let v = json(&[
+        "check",
+        extract().to_str().unwrap(),
+        "--bbox",
+        "-180,-90,180,90",
+        "--json",
+    ]);
+    assert_eq!(v["buildings"], 62);
+    assert_eq!(v["holes"], whole["holes"]);
+    assert_eq!(v["frame"], whole["frame"]);
+    assert_eq!(v["bounds"], whole["bounds"]);
     // A short flight over the real city, in its local frame about the extract's centre.
     let v = json(&[
         "run",

@@ -37,7 +37,8 @@ pub struct MapOptions {
     /// Split walls longer than this, metres (see [`BuildOptions::max_segment_m`]).
     pub max_segment_m: Option<f64>,
     /// OpenStreetMap files: keep only the buildings in this box, `(west, south, east, north)`
-    /// in degrees of longitude and latitude, clipped to it.
+    /// in degrees of longitude and latitude, clipped to it. It may be far wider than the data
+    /// (even the whole world): the projection is about the data kept, not the box.
     pub bbox: Option<(f64, f64, f64, f64)>,
     /// OpenStreetMap files: merge footprints closer than this, metres (`None`: 0.5 m). No aircraft
     /// flies between touching walls, and terraces and perimeter blocks are mapped house by house.
@@ -407,8 +408,9 @@ fn declared_area(
 }
 
 /// Reads an OpenStreetMap file (`.osm` XML or `.osm.pbf`): its buildings, merged into blocks,
-/// projected onto the local tangent plane about `opts.origin` or the centre of the bbox (or of the
-/// buildings). Also returns the import's own report (counts, unreachable courtyards, the OSM
+/// projected onto the local tangent plane about `opts.origin` or the centre of what is kept (the
+/// buildings, cut to the bbox if there is one). The map's `area` is the bbox, cut down to the
+/// buildings where it reaches beyond them. Also returns the import's own report (counts, unreachable courtyards, the OSM
 /// ways and relations behind each block). Warnings name what was skipped and why.
 pub fn load_osm(
     path: &Path,
@@ -454,7 +456,7 @@ pub fn load_osm(
         error,
     })?;
     warnings.extend(build_warnings);
-    let area = opts.bbox.map(|(w, s, e, n)| {
+    let area = city.clip.map(|(w, s, e, n)| {
         let corners = [(s, w), (s, e), (n, w), (n, e)].map(|(lat, lon)| {
             projection::geodetic_to_local(lat, lon, city.origin.0, city.origin.1)
         });

@@ -13,11 +13,14 @@
 //!    [`ImportReport::skipped`] with their OSM ids.
 //! 2. **Projection**: the caller supplies the projection (`mavguide-maps` passes its WGS84
 //!    tangent-plane `geodetic_to_local`); this crate picks the origin: [`OsmOptions::origin`]
-//!    if given, else the centre of the bbox, else the centre of the buildings' lat/lon bounds.
-//!    It is returned in [`OsmCity::origin`].
+//!    if given, else the centre of what is kept: the lat/lon bounds of the buildings, each cut
+//!    to the bbox if there is one (not the bbox's centre: a bbox may be far wider than the data,
+//!    up to the whole world). It is returned in [`OsmCity::origin`].
 //! 3. **Clipping** to [`OsmOptions::bbox`] with `geo`'s boolean intersection: buildings that
-//!    meet the bbox are kept, cut to it (the bbox edges are densified to ≤ ~50 m pieces before
-//!    projection, so they follow the parallels and meridians).
+//!    meet the bbox are kept, cut to it. The bbox is first cut down to the bounds of the
+//!    buildings that meet it plus ~10 m ([`OsmCity::clip`]), so that only a city-sized box is
+//!    projected; its edges are densified to ≤ ~50 m pieces before projection, so they follow
+//!    the parallels and meridians.
 //! 4. **Merging** into blocks: footprints that overlap, touch (within 1 mm), or come within
 //!    [`OsmOptions::merge_gap_m`] of each other are united (no aircraft flies between touching
 //!    walls). Candidate pairs come from an R-tree over bounding boxes grown by the gap; a pair
@@ -64,8 +67,8 @@ pub struct OsmOptions {
     /// Footprints closer than this are merged into one block, metres (default 0.5). Must be
     /// finite and ≥ 0; 0 merges only overlapping and touching footprints.
     pub merge_gap_m: f64,
-    /// The local frame's origin (lat, lon), degrees. `None`: the bbox centre, or without a bbox
-    /// the centre of the buildings' lat/lon bounds.
+    /// The local frame's origin (lat, lon), degrees. `None`: the centre of the lat/lon bounds
+    /// of the buildings kept (cut to the bbox, if there is one).
     pub origin: Option<(f64, f64)>,
 }
 
@@ -79,6 +82,9 @@ impl Default for OsmOptions {
     }
 }
 
+/// A box `(west, south, east, north)` in degrees of longitude and latitude.
+pub type Bbox = (f64, f64, f64, f64);
+
 /// The projection from degrees to local metres: `(lat, lon, origin_lat, origin_lon) -> Vec2`.
 /// `mavguide-maps` passes `&geodetic_to_local`.
 pub type Projection<'a> = &'a dyn Fn(f64, f64, f64, f64) -> Vec2;
@@ -91,6 +97,10 @@ pub struct OsmCity {
     pub features: Vec<MapFeature>,
     /// The local frame's origin (lat, lon), degrees.
     pub origin: (f64, f64),
+    /// The box the buildings were clipped to, `(west, south, east, north)` in degrees: the
+    /// requested bbox, cut down to the bounds of the buildings that meet it (plus about 10 m)
+    /// where it reaches beyond them. `None` without a bbox.
+    pub clip: Option<(f64, f64, f64, f64)>,
     /// What was read, kept, merged and skipped.
     pub report: ImportReport,
 }
@@ -218,20 +228,26 @@ pub fn read_osm(
             ),
         });
     }
-    let origin = opts
-        .origin
-        .or_else(|| opts.bbox.map(|(w, s, e, n)| ((s + n) / 2.0, (w + e) / 2.0)))
-        .unwrap_or_else(|| centre_of(&found.footprints));
-    let city = merge::build_blocks(found.footprints, opts, origin, project, &mut report);
+    let (origin, clip) = match opts.bbox {
+        None => (
+            opts.origin
+                .unwrap_or_else(|| centre_of(found.footprints.iter())),
+            None,
+        ),
+        Some(bbox) => {
+            let Some((centre, clip)) = kept_by_bbox(&found.footprints, bbox) else {
+                return Err(none_in_bbox(path, bbox, report.buildings_found));
+            };
+            (opts.origin.unwrap_or(centre), Some(clip))
+        }
+    };
+    let city = merge::build_blocks(found.footprints, opts, clip, origin, project, &mut report);
     if city.is_empty() {
-        return Err(OsmError::Empty {
-            path: path.to_path_buf(),
-            message: match opts.bbox {
-                Some((w, s, e, n)) => format!(
-                    "none of the {} buildings lies inside the bbox {w},{s},{e},{n}",
-                    report.buildings_found
-                ),
-                None => "no building survived clean-up".to_string(),
+        return Err(match opts.bbox {
+            Some(bbox) => none_in_bbox(path, bbox, report.buildings_found),
+            None => OsmError::Empty {
+                path: path.to_path_buf(),
+                message: "no building survived clean-up".to_string(),
             },
         });
     }
@@ -239,16 +255,76 @@ pub fn read_osm(
     Ok(OsmCity {
         features: city,
         origin,
+        clip,
         report,
     })
 }
 
+fn none_in_bbox(path: &Path, (w, s, e, n): (f64, f64, f64, f64), found: usize) -> OsmError {
+    OsmError::Empty {
+        path: path.to_path_buf(),
+        message: format!("none of the {found} buildings lies inside the bbox {w},{s},{e},{n}"),
+    }
+}
+
+/// The bbox is cut down to the buildings that meet it plus this margin, degrees, before it is
+/// projected: a bbox far wider than the data (the whole world) cannot be projected onto one
+/// tangent plane, and need not be.
+const CLIP_MARGIN_DEG: f64 = 1e-4;
+
+/// Lat/lon bounds `(south, west, north, east)` of a footprint (its outer rings).
+fn bounds_of(f: &assemble::Footprint) -> [f64; 4] {
+    let mut b = [f64::MAX, f64::MAX, f64::MIN, f64::MIN];
+    for &(lat, lon) in f.outers.iter().flatten() {
+        b = [b[0].min(lat), b[1].min(lon), b[2].max(lat), b[3].max(lon)];
+    }
+    b
+}
+
+/// For a bbox `(w, s, e, n)`: the centre (lat, lon) of what it keeps (the buildings' bounds
+/// cut to the bbox) and the box to clip with (the bbox cut down to the bounds of the buildings
+/// that meet it, grown by [`CLIP_MARGIN_DEG`]); `None` if no building's bounds meet the bbox.
+fn kept_by_bbox(
+    footprints: &[assemble::Footprint],
+    (w, s, e, n): Bbox,
+) -> Option<((f64, f64), Bbox)> {
+    let mut kept: Option<[f64; 4]> = None;
+    let mut reach: Option<[f64; 4]> = None;
+    let union = |acc: &mut Option<[f64; 4]>, b: [f64; 4]| {
+        let a = acc.get_or_insert(b);
+        *a = [
+            a[0].min(b[0]),
+            a[1].min(b[1]),
+            a[2].max(b[2]),
+            a[3].max(b[3]),
+        ];
+    };
+    for b in footprints.iter().map(bounds_of) {
+        if b[0] <= n && b[2] >= s && b[1] <= e && b[3] >= w {
+            union(
+                &mut kept,
+                [b[0].max(s), b[1].max(w), b[2].min(n), b[3].min(e)],
+            );
+            union(&mut reach, b);
+        }
+    }
+    let (k, r) = (kept?, reach?);
+    let m = CLIP_MARGIN_DEG;
+    let clip = (
+        w.max(r[1] - m),
+        s.max(r[0] - m),
+        e.min(r[3] + m),
+        n.min(r[2] + m),
+    );
+    Some((((k[0] + k[2]) / 2.0, (k[1] + k[3]) / 2.0), clip))
+}
+
 /// Centre of the lat/lon bounds of all footprint vertices.
-fn centre_of(footprints: &[assemble::Footprint]) -> (f64, f64) {
+fn centre_of<'a>(footprints: impl Iterator<Item = &'a assemble::Footprint>) -> (f64, f64) {
     let (mut lo, mut hi) = ((f64::MAX, f64::MAX), (f64::MIN, f64::MIN));
-    for p in footprints.iter().flat_map(|f| f.outers.iter().flatten()) {
-        lo = (lo.0.min(p.0), lo.1.min(p.1));
-        hi = (hi.0.max(p.0), hi.1.max(p.1));
+    for b in footprints.map(bounds_of) {
+        lo = (lo.0.min(b[0]), lo.1.min(b[1]));
+        hi = (hi.0.max(b[2]), hi.1.max(b[3]));
     }
     ((lo.0 + hi.0) / 2.0, (lo.1 + hi.1) / 2.0)
 }

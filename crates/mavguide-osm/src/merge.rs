@@ -30,11 +30,13 @@ struct Part {
     building: usize,
 }
 
-/// Steps 2-6: projected, clipped, merged, cleaned blocks as map features; fills in
+/// Steps 2-6: projected, clipped (to `clip`, W,S,E,N degrees), merged, cleaned blocks as map
+/// features; fills in
 /// `buildings_kept`, `block_sources`, `unreachable_courtyards` and `skipped`.
 pub(crate) fn build_blocks(
     footprints: Vec<Footprint>,
     opts: &OsmOptions,
+    clip: Option<(f64, f64, f64, f64)>,
     origin: (f64, f64),
     project: Projection<'_>,
     report: &mut ImportReport,
@@ -47,7 +49,7 @@ pub(crate) fn build_blocks(
         }
     };
     let ring = |r: &Vec<(f64, f64)>| LineString::new(r.iter().map(to_local).collect());
-    let bbox = opts.bbox.map(|b| bbox_polygon(b, &to_local));
+    let bbox = clip.map(|b| bbox_polygon(b, &to_local));
     let bbox_rect = bbox.as_ref().and_then(|b| b.bounding_rect());
 
     let mut parts: Vec<Part> = Vec::new();

@@ -134,13 +134,20 @@ fn helsinki_bbox_clips_to_a_smaller_city() {
         ..OsmOptions::default()
     };
     let city = import(&sample(), &opts);
-    assert!((city.origin.0 - 60.167).abs() < 1e-12 && (city.origin.1 - 24.946).abs() < 1e-12);
+    // The origin is the centre of what is kept: the data fills the bbox, so near its centre.
+    let (lat0, lon0) = city.origin;
+    assert!(
+        (lat0 - 60.167).abs() < 2e-4 && (lon0 - 24.946).abs() < 2e-4,
+        "{lat0}, {lon0}"
+    );
+    // The data reaches beyond the bbox on every side: the clip box is the bbox.
+    assert_eq!(city.clip, Some(bbox));
     let r = &city.report;
     assert!(r.buildings_kept > 0 && r.buildings_kept < 218, "{r:?}");
     // Everything lies inside the projected bbox (with 1 cm slack).
     let (sw, ne) = (
-        enu(bbox.1, bbox.0, 60.167, 24.946),
-        enu(bbox.3, bbox.2, 60.167, 24.946),
+        enu(bbox.1, bbox.0, lat0, lon0),
+        enu(bbox.3, bbox.2, lat0, lon0),
     );
     for f in &city.features {
         for p in rings_of(&city, f.index).iter().flatten() {
@@ -151,6 +158,56 @@ fn helsinki_bbox_clips_to_a_smaller_city() {
             );
         }
     }
+    builds_cleanly(&city);
+}
+
+#[test]
+fn a_bbox_wider_than_the_data_keeps_it_all_about_the_same_origin() {
+    let whole = import(&sample(), &OsmOptions::default());
+    assert_eq!(whole.clip, None);
+    for bbox in [(-180.0, -90.0, 180.0, 90.0), (24.0, 60.0, 26.0, 61.0)] {
+        let opts = OsmOptions {
+            bbox: Some(bbox),
+            ..OsmOptions::default()
+        };
+        let city = import(&sample(), &opts);
+        let r = &city.report;
+        assert_eq!(
+            (r.buildings_kept, r.blocks_after_merge),
+            (218, 62),
+            "{bbox:?}"
+        );
+        assert_eq!(
+            r.unreachable_courtyards,
+            whole.report.unreachable_courtyards
+        );
+        // Projected about the data, not the bbox's centre: the very same city.
+        assert_eq!(city.origin, whole.origin, "{bbox:?}");
+        assert_eq!(city.features, whole.features, "{bbox:?}");
+        // The clip box is the data's bounds plus the margin, inside the bbox.
+        let (w, s, e, n) = city.clip.unwrap();
+        assert!(
+            w > 24.93 && s > 60.16 && e < 24.96 && n < 60.18,
+            "{:?}",
+            city.clip
+        );
+        builds_cleanly(&city);
+    }
+    // A bbox reaching past the data on one side only: the kept part's centre is the origin.
+    let opts = OsmOptions {
+        bbox: Some((24.946, 60.0, 30.0, 61.0)),
+        ..OsmOptions::default()
+    };
+    let city = import(&sample(), &opts);
+    assert!(city.report.buildings_kept < 218);
+    let (w, _, e, _) = city.clip.unwrap();
+    assert_eq!(w, 24.946);
+    assert!(e < 24.96);
+    assert!(
+        (city.origin.1 - (24.946 + e) / 2.0).abs() < 2e-4,
+        "{:?}",
+        city.origin
+    );
     builds_cleanly(&city);
 }
 
