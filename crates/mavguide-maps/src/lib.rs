@@ -12,7 +12,9 @@
 //! ellipsoid (geodetic -> ECEF -> ENU) at the centre of the map's lon/lat bounding box, or at
 //! [`MapOptions::origin`]. A top-level foreign member `"frame": "local"` says the coordinates
 //! are already `[east_m, north_m]`; any other `"frame"` value is an error. Any third (altitude)
-//! coordinate is ignored. Maps crossing the antimeridian are not supported.
+//! coordinate is ignored. Maps crossing the antimeridian are not supported: a ring or line, a
+//! feature, or the whole map spanning more than 180 degrees of longitude is an error naming it
+//! (a map split at ±180 as RFC 7946 asks has pieces near +180 and near -180: so is it).
 //!
 //! Feature indices in errors and warnings are 0-based positions in the file's `features` array
 //! (`feature 1` is the second feature); part and ring indices are 0-based too.
@@ -280,8 +282,11 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
         problem,
     };
     let mut lonlat_box: Option<[f64; 4]> = None; // min lon, min lat, max lon, max lat
+                                                 // Per feature: (feature, west lon, its part, east lon, its part).
+    let mut extents: Vec<(usize, f64, usize, f64, usize)> = Vec::new();
     for p in &parts {
         for (r, ring) in p.rings.iter().enumerate() {
+            let (mut west, mut east) = (f64::INFINITY, f64::NEG_INFINITY);
             for (k, pos) in ring.iter().enumerate() {
                 if pos.len() < 2 {
                     return Err(err(
@@ -309,9 +314,38 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
                 }
                 let b = lonlat_box.get_or_insert([lon, lat, lon, lat]);
                 *b = [b[0].min(lon), b[1].min(lat), b[2].max(lon), b[3].max(lat)];
+                (west, east) = (west.min(lon), east.max(lon));
+            }
+            if west > east {
+                continue; // no positions (or a local frame)
+            }
+            if east - west > MAX_LON_SPAN_DEG {
+                return Err(err(
+                    p,
+                    r,
+                    format!(
+                        "{} spans {:.1} degrees of longitude (from {west} to {east}): it crosses \
+                         the antimeridian (longitude ±180), which is not supported",
+                        if p.polygon { "ring" } else { "line" },
+                        east - west
+                    ),
+                )
+                .into());
+            }
+            match extents.last_mut() {
+                Some(x) if x.0 == p.feature => {
+                    if west < x.1 {
+                        (x.1, x.2) = (west, p.part);
+                    }
+                    if east > x.3 {
+                        (x.3, x.4) = (east, p.part);
+                    }
+                }
+                _ => extents.push((p.feature, west, p.part, east, p.part)),
             }
         }
     }
+    check_longitudes(&extents)?;
     let frame = if local {
         Frame::Local
     } else {
@@ -377,6 +411,53 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
         skipped_geometries: skipped.len(),
         area,
     })
+}
+
+/// Longitudes further apart than this are no city: the antimeridian (±180) lies between them.
+const MAX_LON_SPAN_DEG: f64 = 180.0;
+
+/// Rejects a feature whose parts, or a map whose features, span more than
+/// [`MAX_LON_SPAN_DEG`] of longitude: it crosses the antimeridian (split there as RFC 7946
+/// asks, its pieces lie near +180 and near -180), which one tangent plane cannot hold.
+/// `extents`: per feature, its west longitude and part, its east longitude and part.
+fn check_longitudes(extents: &[(usize, f64, usize, f64, usize)]) -> Result<(), MapError> {
+    let crossing = "it crosses the antimeridian (longitude ±180) or is wider than 180 degrees, \
+                    which is not supported";
+    for &(feature, west, pw, east, pe) in extents {
+        if east - west > MAX_LON_SPAN_DEG {
+            return Err(MapError {
+                feature: Some(feature),
+                part: 0,
+                ring: None,
+                problem: format!(
+                    "its parts span {:.1} degrees of longitude, from {west} (part {pw}) to {east} \
+                     (part {pe}): {crossing}",
+                    east - west
+                ),
+            });
+        }
+    }
+    let west = extents.iter().min_by(|a, b| a.1.total_cmp(&b.1));
+    let east = extents.iter().max_by(|a, b| a.3.total_cmp(&b.3));
+    if let (Some(w), Some(e)) = (west, east) {
+        if e.3 - w.1 > MAX_LON_SPAN_DEG {
+            return Err(MapError {
+                feature: None,
+                part: 0,
+                ring: None,
+                problem: format!(
+                    "the map spans {:.1} degrees of longitude, from {} (feature {}) to {} \
+                     (feature {}): {crossing}",
+                    e.3 - w.1,
+                    w.1,
+                    w.0,
+                    e.3,
+                    e.0
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// `"mavguide": {"area": [w, s, e, n]}` at the top level, checked.

@@ -294,3 +294,90 @@ fn a_dissolved_wgs84_block_with_courtyards_touching_at_shared_vertices_loads() {
     let corner = m.world.obstacles()[0].a;
     assert!(m.world.obstacles()[4..].iter().any(|o| o.a == corner));
 }
+
+/// A WGS84 collection of these features (JSON objects' geometry members).
+fn wgs84(geometries: &[&str]) -> String {
+    let features: Vec<String> = geometries
+        .iter()
+        .map(|g| format!(r#"{{"type":"Feature","properties":{{}},"geometry":{g}}}"#))
+        .collect();
+    format!(
+        r#"{{"type":"FeatureCollection","features":[{}]}}"#,
+        features.join(",")
+    )
+}
+
+#[test]
+fn maps_crossing_the_antimeridian_are_errors_naming_the_feature() {
+    // A building on Taveuni, Fiji, drawn across 180 E (its coordinates jump to -180 W).
+    let across = r#"{"type":"Polygon","coordinates":[[[179.9998,-16.8],[-179.9998,-16.8],[-179.9998,-16.7998],[179.9998,-16.7998],[179.9998,-16.8]]]}"#;
+    let east = r#"{"type":"Polygon","coordinates":[[[179.9990,-16.8],[179.9995,-16.8],[179.9995,-16.7998],[179.9990,-16.7998],[179.9990,-16.8]]]}"#;
+    let west = r#"{"type":"Polygon","coordinates":[[[-179.9995,-16.8],[-179.9990,-16.8],[-179.9990,-16.7998],[-179.9995,-16.7998],[-179.9995,-16.8]]]}"#;
+    // The same building split at 180 as RFC 7946 asks: still across it.
+    let split = r#"{"type":"MultiPolygon","coordinates":[
+        [[[179.9998,-16.8],[180,-16.8],[180,-16.7998],[179.9998,-16.7998],[179.9998,-16.8]]],
+        [[[-180,-16.8],[-179.9998,-16.8],[-179.9998,-16.7998],[-180,-16.7998],[-180,-16.8]]]]}"#;
+    let wall = r#"{"type":"LineString","coordinates":[[179.9998,-16.79],[-179.9998,-16.79]]}"#;
+
+    let e = parse_geojson(&wgs84(&[east, across]), &MapOptions::default()).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("feature 1, ring 0: ring spans 360.0 degrees of longitude (from -179.9998 to 179.9998): it crosses the antimeridian"),
+        "{e}"
+    );
+    let e = parse_geojson(&wgs84(&[wall]), &MapOptions::default()).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("feature 0: line spans 360.0 degrees"),
+        "{e}"
+    );
+    let e = parse_geojson(&wgs84(&[east, split]), &MapOptions::default()).unwrap_err();
+    assert!(
+        e.to_string().starts_with(
+            "feature 1: its parts span 360.0 degrees of longitude, from -180 (part 1) to 180 (part 0): it crosses the antimeridian"
+        ),
+        "{e}"
+    );
+    // Two features on either side: the map crosses it. The file and both features are named.
+    let path = write("across.geojson", &wgs84(&[east, west]));
+    let e = load_map(&path, &MapOptions::default()).unwrap_err();
+    assert!(matches!(e, MapFileError::Invalid { .. }), "{e:?}");
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}: the map spans 360.0 degrees of longitude, from -179.9995 (feature 1) to 179.9995 (feature 0): \
+             it crosses the antimeridian (longitude ±180) or is wider than 180 degrees, which is not supported",
+            path.display()
+        )
+    );
+    // On one side of it, right up to 180, all is well; an origin does not change the verdict.
+    let up_to_180 = r#"{"type":"Polygon","coordinates":[[[179.9998,-16.8],[180,-16.8],[180,-16.7998],[179.9998,-16.7998],[179.9998,-16.8]]]}"#;
+    let m = parse_geojson(&wgs84(&[east, up_to_180]), &MapOptions::default()).unwrap();
+    assert_eq!(m.world.stats().buildings, 2);
+    let e = parse_geojson(
+        &wgs84(&[east, west]),
+        &MapOptions {
+            origin: Some((-16.8, 180.0)),
+            ..MapOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("the map spans 360.0 degrees"), "{e}");
+}
+
+#[test]
+fn longitudes_and_latitudes_out_of_range_are_errors_naming_the_feature() {
+    for (lon, lat) in [(180.5, 60.0), (-181.0, 60.0), (25.0, 90.5), (25.0, -91.0)] {
+        let g = format!(
+            r#"{{"type":"Polygon","coordinates":[[[25.0,60.0],[25.001,60.0],[{lon},{lat}],[25.0,60.0]]]}}"#
+        );
+        let ok = r#"{"type":"LineString","coordinates":[[25.0,60.01],[25.001,60.01]]}"#;
+        let e = parse_geojson(&wgs84(&[ok, &g]), &MapOptions::default()).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.starts_with("feature 1, ring 0: coordinate ["), "{msg}");
+        assert!(
+            msg.contains("at vertex 2 is not a WGS84 [lon, lat]"),
+            "{msg}"
+        );
+    }
+}
