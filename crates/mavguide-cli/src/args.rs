@@ -267,6 +267,10 @@ pub struct MapArgs {
     /// OpenStreetMap maps: merge buildings closer than M metres into blocks (default 0.5).
     #[arg(long, value_name = "M")]
     pub merge_gap: Option<f64>,
+    /// OpenStreetMap .osm.pbf maps: read one that looks truncated (cut at a block boundary),
+    /// with a warning, instead of refusing it.
+    #[arg(long)]
+    pub allow_truncated: bool,
 }
 
 /// `mavguide run`.

@@ -291,3 +291,117 @@ fn missing_target_is_an_error() {
     let e = fails_with_2(&["run", "--map", map.to_str().unwrap()]);
     assert!(e.contains("target"), "{e}");
 }
+
+#[test]
+fn courtyards_touching_at_one_point_are_fine_but_not_cutting_the_block() {
+    let dir = tempfile::tempdir().unwrap();
+    let shell = "[0,0],[30,0],[30,30],[0,30],[0,0]";
+    let map = write(
+        dir.path(),
+        "touch.geojson",
+        &local_map(&polygon(&format!(
+            "[{shell}],[[15,0],[20,5],[15,10],[10,5],[15,0]]"
+        ))),
+    );
+    let v = json(&["check", map.to_str().unwrap(), "--json"]);
+    assert_eq!(
+        (v["buildings"].as_u64(), v["holes"].as_u64()),
+        (Some(1), Some(1))
+    );
+    let e = check_map(&polygon(&format!(
+        "[{shell}],[[0,15],[15,5],[30,15],[15,25],[0,15]]"
+    )));
+    assert!(
+        e.contains("feature 0, ring 1: ring 1 and ring 0 touch at 2 points"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_map_across_the_antimeridian_names_the_file_and_feature() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write(
+        dir.path(),
+        "fiji.geojson",
+        r#"{"type":"FeatureCollection","features":[
+          {"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[179.999,-16.8],[179.9995,-16.8],[179.9995,-16.7998],[179.999,-16.8]]]}},
+          {"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[179.9998,-16.8],[-179.9998,-16.8],[-179.9998,-16.7998],[179.9998,-16.8]]]}}]}"#,
+    );
+    let e = fails_with_2(&["check", map.to_str().unwrap()]);
+    assert!(e.contains("fiji.geojson: feature 1, ring 0:"), "{e}");
+    assert!(e.contains("antimeridian"), "{e}");
+}
+
+/// The end of each blob of a PBF file (a blob: 4-byte length, BlobHeader, data).
+fn blob_ends(bytes: &[u8]) -> Vec<usize> {
+    fn varint(buf: &[u8], i: &mut usize) -> usize {
+        let (mut v, mut shift) = (0, 0);
+        loop {
+            let b = buf[*i];
+            *i += 1;
+            v |= ((b & 0x7f) as usize) << shift;
+            shift += 7;
+            if b < 0x80 {
+                return v;
+            }
+        }
+    }
+    let mut ends = Vec::new();
+    let mut at = 0;
+    while at + 4 <= bytes.len() {
+        let hlen = u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
+        let header = &bytes[at + 4..at + 4 + hlen];
+        // BlobHeader: type (1, string), indexdata (2, bytes), datasize (3, varint).
+        let (mut i, mut size) = (0, 0);
+        while i < header.len() {
+            let key = varint(header, &mut i);
+            match (key >> 3, key & 7) {
+                (3, 0) => size = varint(header, &mut i),
+                (_, 2) => {
+                    let n = varint(header, &mut i);
+                    i += n;
+                }
+                _ => panic!("unexpected BlobHeader field {key}"),
+            }
+        }
+        at += 4 + hlen + size;
+        ends.push(at);
+    }
+    ends
+}
+
+#[test]
+fn a_pbf_cut_at_a_block_boundary_exits_2_unless_allowed() {
+    let bytes = std::fs::read(examples().join("osm/helsinki-centre.osm.pbf")).unwrap();
+    let ends = blob_ends(&bytes);
+    assert_eq!(ends.last(), Some(&bytes.len()), "{ends:?}");
+    // Without its last block (the relations).
+    let dir = tempfile::tempdir().unwrap();
+    let cut = dir.path().join("cut.osm.pbf");
+    std::fs::write(&cut, &bytes[..ends[ends.len() - 2]]).unwrap();
+    let e = fails_with_2(&["check", cut.to_str().unwrap()]);
+    assert!(e.contains("cut.osm.pbf: the file looks truncated"), "{e}");
+    assert!(e.contains("--allow-truncated"), "{e}");
+    let out = mavguide(&[
+        "check",
+        cut.to_str().unwrap(),
+        "--allow-truncated",
+        "--json",
+    ]);
+    assert!(out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("warning: ") && stderr.contains("looks truncated"),
+        "{stderr}"
+    );
+    // The complete file loads as before, without that warning.
+    let out = mavguide(&[
+        "check",
+        examples()
+            .join("osm/helsinki-centre.osm.pbf")
+            .to_str()
+            .unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("truncated"));
+}

@@ -45,6 +45,9 @@ pub struct MapOptions {
     /// OpenStreetMap files: merge footprints closer than this, metres (`None`: 0.5 m). No aircraft
     /// flies between touching walls, and terraces and perimeter blocks are mapped house by house.
     pub merge_gap_m: Option<f64>,
+    /// OpenStreetMap `.osm.pbf` files: read one that looks truncated (see `docs/maps.md`) with a
+    /// warning, rather than refuse it.
+    pub allow_truncated: bool,
 }
 
 /// The frame the map's coordinates were given in.
@@ -501,23 +504,26 @@ pub fn load_osm(
         bbox: opts.bbox,
         merge_gap_m: opts.merge_gap_m.unwrap_or(0.5),
         origin: opts.origin,
+        allow_truncated: opts.allow_truncated,
     };
     let city =
         mavguide_osm::read_osm(path, &osm_opts, &projection::geodetic_to_local).map_err(|e| {
             MapFileError::Parse {
                 path: path.to_path_buf(),
-                message: e.to_string(),
+                message: e.problem(),
             }
         })?;
-    let mut warnings: Vec<Warning> = city
-        .report
-        .skipped
-        .iter()
-        .map(|m| Warning {
+    let mut warnings: Vec<Warning> = Vec::new();
+    if let Some(why) = &city.report.truncated {
+        warnings.push(Warning {
             feature: None,
-            message: format!("skipped {m}"),
-        })
-        .collect();
+            message: format!("the file looks truncated ({why}); read anyway as asked"),
+        });
+    }
+    warnings.extend(city.report.skipped.iter().map(|m| Warning {
+        feature: None,
+        message: format!("skipped {m}"),
+    }));
     for (feature, area) in &city.report.unreachable_courtyards {
         warnings.push(Warning {
             feature: Some(*feature),

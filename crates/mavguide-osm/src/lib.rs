@@ -44,6 +44,25 @@
 //! The output features are numbered `0..n` (part 0), one per block, in the order of the first
 //! source building of each block (ways in file order, then relations).
 //!
+//! **Truncated files.** An `.osm.pbf` cut mid-block fails to decode ([`OsmError::Corrupt`]),
+//! and an `.osm` XML file must end with `</osm>`. A PBF cut exactly at a block boundary is still
+//! a valid PBF: the format has no block count, no end marker and no checksum, and its header
+//! (bbox, features, replication info) says nothing of how much follows. What is left is the
+//! best evidence: elements come nodes, then ways, then relations, so a cut leaves behind the
+//! elements that were only there for what came after it. Such a file is refused
+//! ([`OsmError::Truncated`], unless [`OsmOptions::allow_truncated`]) when it has nodes and no
+//! ways or relations at all, or when more than 1% of its untagged ways are used by no relation,
+//! or more than 1% of its untagged nodes by no way or relation (real OSM data has a few such
+//! orphans). Ways whose nodes are missing and relations whose members are missing are not taken
+//! as evidence: a cut never removes what comes before, and an extract cut by area has them
+//! (the shipped Helsinki sample references 14 buildings' worth of absent nodes); those
+//! buildings are skipped and reported.
+//!
+//! **Positions.** Nodes must lie within latitude [-90, 90] and longitude [-180, 180]. A
+//! building spanning more than 180 degrees of longitude, or buildings kept on both sides of
+//! longitude ±180 (more than 180 degrees apart), are an error ([`OsmError::Unsupported`]):
+//! maps crossing the antimeridian cannot be projected onto one tangent plane here.
+//!
 //! Limits: the whole file is held in memory (city-sized extracts, not countries); only
 //! building footprints are read (no heights, no `building:part`, no walls or fences);
 //! relations with members missing from the file are skipped rather than patched.
@@ -70,6 +89,9 @@ pub struct OsmOptions {
     /// The local frame's origin (lat, lon), degrees. `None`: the centre of the lat/lon bounds
     /// of the buildings kept (cut to the bbox, if there is one).
     pub origin: Option<(f64, f64)>,
+    /// Read a `.osm.pbf` that looks truncated (see [`OsmError::Truncated`]) rather than
+    /// refuse it; the evidence is then kept in [`ImportReport::truncated`].
+    pub allow_truncated: bool,
 }
 
 impl Default for OsmOptions {
@@ -78,6 +100,7 @@ impl Default for OsmOptions {
             bbox: None,
             merge_gap_m: 0.5,
             origin: None,
+            allow_truncated: false,
         }
     }
 }
@@ -124,6 +147,8 @@ pub struct ImportReport {
     pub block_sources: Vec<Vec<String>>,
     /// Buildings and blocks left out or changed, and why, naming OSM ids.
     pub skipped: Vec<String>,
+    /// Why the file looks truncated, when it was read anyway ([`OsmOptions::allow_truncated`]).
+    pub truncated: Option<String>,
 }
 
 /// Why an OSM file could not be imported. Every variant names the file.
@@ -146,12 +171,31 @@ pub enum OsmError {
         /// What is wrong.
         message: String,
     },
+    /// A `.osm.pbf` that reads without error but looks cut off at a block boundary: what is
+    /// left of it was only there for elements that are missing (see the crate docs, "Truncated
+    /// files"). [`OsmOptions::allow_truncated`] reads it anyway.
+    #[error("{}: the file looks truncated: {message} (--allow-truncated reads what is there)", path.display())]
+    Truncated {
+        /// The file.
+        path: PathBuf,
+        /// The evidence.
+        message: String,
+    },
     /// Nothing to import: no buildings in the file, or none inside the bbox.
     #[error("{}: {message}", path.display())]
     Empty {
         /// The file.
         path: PathBuf,
         /// What is missing.
+        message: String,
+    },
+    /// The data cannot be one local map: it crosses the antimeridian (longitude ±180), or spans
+    /// more than 180 degrees of longitude. Names the building(s).
+    #[error("{}: {message}", path.display())]
+    Unsupported {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
         message: String,
     },
     /// The options are unusable (a bad bbox, origin or merge gap).
@@ -162,6 +206,24 @@ pub enum OsmError {
         /// What is wrong.
         message: String,
     },
+}
+
+impl OsmError {
+    /// The message without the file's path (which [`std::fmt::Display`] puts first), for
+    /// callers that name the file themselves.
+    pub fn problem(&self) -> String {
+        let full = self.to_string();
+        let path = match self {
+            OsmError::Io { path, .. }
+            | OsmError::Corrupt { path, .. }
+            | OsmError::Truncated { path, .. }
+            | OsmError::Empty { path, .. }
+            | OsmError::Unsupported { path, .. }
+            | OsmError::Options { path, .. } => path,
+        };
+        let prefix = format!("{}: ", path.display());
+        full.strip_prefix(&prefix).unwrap_or(&full).to_string()
+    }
 }
 
 fn check_options(path: &Path, opts: &OsmOptions) -> Result<(), OsmError> {
@@ -215,6 +277,15 @@ pub fn read_osm(
         relations_read: raw.relations_read,
         ..ImportReport::default()
     };
+    if let Some(why) = &raw.truncated {
+        if !opts.allow_truncated {
+            return Err(OsmError::Truncated {
+                path: path.to_path_buf(),
+                message: why.clone(),
+            });
+        }
+        report.truncated = Some(why.clone());
+    }
     let found = assemble::find_buildings(&raw, &mut report.skipped);
     drop(raw);
     report.buildings_found = found.buildings_found;
@@ -228,6 +299,7 @@ pub fn read_osm(
             ),
         });
     }
+    check_longitudes(path, &found.footprints, opts.bbox)?;
     let (origin, clip) = match opts.bbox {
         None => (
             opts.origin
@@ -317,6 +389,57 @@ fn kept_by_bbox(
         n.min(r[2] + m),
     );
     Some((((k[0] + k[2]) / 2.0, (k[1] + k[3]) / 2.0), clip))
+}
+
+/// Longitudes beyond this span are no city: the antimeridian (±180) lies between them.
+const MAX_LON_SPAN_DEG: f64 = 180.0;
+
+/// Rejects a building spanning more than [`MAX_LON_SPAN_DEG`] of longitude, and buildings
+/// (those meeting the bbox, if there is one) that far apart: either crosses the antimeridian.
+fn check_longitudes(
+    path: &Path,
+    footprints: &[assemble::Footprint],
+    bbox: Option<Bbox>,
+) -> Result<(), OsmError> {
+    let unsupported = |message: String| OsmError::Unsupported {
+        path: path.to_path_buf(),
+        message,
+    };
+    let mut west: Option<(f64, &str)> = None;
+    let mut east: Option<(f64, &str)> = None;
+    for f in footprints {
+        let (mut w, mut e) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &(_, lon) in f.outers.iter().chain(&f.inners).flatten() {
+            (w, e) = (w.min(lon), e.max(lon));
+        }
+        if e - w > MAX_LON_SPAN_DEG {
+            return Err(unsupported(format!(
+                "{} spans {:.1} degrees of longitude (from {w} to {e}): it crosses the antimeridian (longitude ±180), which is not supported",
+                f.source,
+                e - w
+            )));
+        }
+        let b = bounds_of(f);
+        let meets = bbox
+            .is_none_or(|(bw, bs, be, bn)| b[0] <= bn && b[2] >= bs && b[1] <= be && b[3] >= bw);
+        if meets {
+            if west.is_none_or(|(x, _)| w < x) {
+                west = Some((w, &f.source));
+            }
+            if east.is_none_or(|(x, _)| e > x) {
+                east = Some((e, &f.source));
+            }
+        }
+    }
+    if let (Some((w, ws)), Some((e, es))) = (west, east) {
+        if e - w > MAX_LON_SPAN_DEG {
+            return Err(unsupported(format!(
+                "the buildings span {:.1} degrees of longitude, from {w} ({ws}) to {e} ({es}): the map crosses the antimeridian (longitude ±180) or is wider than 180 degrees, which is not supported",
+                e - w
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Centre of the lat/lon bounds of all footprint vertices.

@@ -2,9 +2,10 @@
 //!
 //! Only what building assembly needs is kept: every node's position, every way's node list with
 //! whether it is tagged `building=*` (any value but `no`), and every multipolygon relation's way
-//! members with their roles. The whole file is held in memory (meant for city-sized extracts).
+//! members with their roles; for a PBF also what tells a truncated file (see
+//! [`truncation_evidence`]). The whole file is held in memory (meant for city-sized extracts).
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::fs::File;
 use std::io::{BufReader, Read};
 use std::path::Path;
@@ -18,6 +19,8 @@ use crate::OsmError;
 pub(crate) struct RawWay {
     pub refs: Vec<i64>,
     pub building: bool,
+    /// Whether it has any tag at all (read for PBF files only).
+    pub tagged: bool,
 }
 
 /// A member of a multipolygon relation that is a way.
@@ -48,6 +51,13 @@ pub(crate) struct RawOsm {
     pub way_order: Vec<i64>,
     pub multipolygons: Vec<RawRelation>,
     pub relations_read: usize,
+    /// PBF only: nodes without tags, by id.
+    pub untagged_nodes: Vec<i64>,
+    /// PBF only: the way and node members of every relation (of any type).
+    pub relation_ways: HashSet<i64>,
+    pub relation_nodes: HashSet<i64>,
+    /// PBF only: why the file looks truncated, if it does ([`truncation_evidence`]).
+    pub truncated: Option<String>,
 }
 
 fn is_building(key: &str, value: &str) -> bool {
@@ -110,9 +120,9 @@ fn read_pbf(path: &Path) -> Result<RawOsm, OsmError> {
     })?;
     let reader = osmpbf::ElementReader::new(BufReader::new(file));
     let mut raw = RawOsm::default();
-    let mut role_error: Option<String> = None;
+    let mut bad: Option<String> = None;
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        reader.for_each(|element| pbf_element(element, &mut raw, &mut role_error))
+        reader.for_each(|element| pbf_element(element, &mut raw, &mut bad))
     }));
     match result {
         Ok(Ok(())) => {}
@@ -124,27 +134,126 @@ fn read_pbf(path: &Path) -> Result<RawOsm, OsmError> {
             ))
         }
     }
-    if let Some(e) = role_error {
+    if let Some(e) = bad {
         return Err(corrupt(path, e));
     }
+    raw.truncated = truncation_evidence(&raw);
     Ok(raw)
 }
 
-fn pbf_element(element: osmpbf::Element<'_>, raw: &mut RawOsm, role_error: &mut Option<String>) {
+/// Keeps a node's position, or sets `bad` if it is no position on Earth.
+fn pbf_node(raw: &mut RawOsm, bad: &mut Option<String>, id: i64, lat: f64, lon: f64, tagged: bool) {
+    if !(lat.is_finite() && lon.is_finite() && lat.abs() <= 90.0 && lon.abs() <= 180.0) {
+        bad.get_or_insert(format!(
+            "node {id} with an impossible position {lat}, {lon} (latitude must be within [-90, 90], longitude within [-180, 180])"
+        ));
+        return;
+    }
+    raw.nodes.insert(id, (lat, lon));
+    if !tagged {
+        raw.untagged_nodes.push(id);
+    }
+}
+
+/// Below this share of its kind, unused untagged ways or nodes are taken for the odd orphan that
+/// real OSM data has, not for a cut: 1%.
+const ORPHAN_SHARE: f64 = 0.01;
+
+/// Why a PBF file looks truncated, if it does.
+///
+/// A PBF has no block count, no end marker and no checksum, so a file cut exactly at a block
+/// (blob) boundary is a valid PBF, and nothing in it says for sure that it is complete. Its
+/// elements come nodes, then ways, then relations (as OSM tools write them), so a cut drops
+/// what comes after it, and leaves behind what was only there for it:
+/// - nodes and nothing after them: no ways and no relations at all;
+/// - untagged ways that no relation uses (members of relations that were cut off);
+/// - untagged nodes that no way or relation uses (nodes of ways that were cut off).
+///
+/// OSM data has a few such orphans of its own, so more than [`ORPHAN_SHARE`] of the untagged
+/// ways (or nodes) is needed. Ways whose nodes are missing, and relations whose members are
+/// missing, are no evidence: a cut never removes what comes before it, and an extract cut by
+/// area has them (the shipped Helsinki sample has 14).
+pub(crate) fn truncation_evidence(raw: &RawOsm) -> Option<String> {
+    if raw.ways.is_empty() && raw.relations_read == 0 {
+        return Some(if raw.nodes.is_empty() {
+            "it has no OSM data after its header".to_string()
+        } else {
+            format!(
+                "it has {} nodes but no ways and no relations, as if cut off after (or among) its nodes",
+                raw.nodes.len()
+            )
+        });
+    }
+    let too_many =
+        |orphans: usize, of: usize| orphans > 0 && orphans as f64 > ORPHAN_SHARE * of as f64;
+    let untagged_ways: Vec<i64> = raw
+        .way_order
+        .iter()
+        .copied()
+        .filter(|id| !raw.ways[id].tagged)
+        .collect();
+    let orphan_ways: Vec<i64> = untagged_ways
+        .iter()
+        .copied()
+        .filter(|id| !raw.relation_ways.contains(id))
+        .collect();
+    if too_many(orphan_ways.len(), untagged_ways.len()) {
+        return Some(format!(
+            "{} of its {} ways without tags are used by no relation (first: way {}), as if the relations after them were cut off",
+            orphan_ways.len(),
+            untagged_ways.len(),
+            orphan_ways[0]
+        ));
+    }
+    let used: HashSet<i64> = raw
+        .ways
+        .values()
+        .flat_map(|w| w.refs.iter().copied())
+        .collect();
+    let orphan_nodes: Vec<i64> = raw
+        .untagged_nodes
+        .iter()
+        .copied()
+        .filter(|id| !used.contains(id) && !raw.relation_nodes.contains(id))
+        .collect();
+    if too_many(orphan_nodes.len(), raw.untagged_nodes.len()) {
+        return Some(format!(
+            "{} of its {} nodes without tags are used by no way or relation (first: node {}), as if the ways after them were cut off",
+            orphan_nodes.len(),
+            raw.untagged_nodes.len(),
+            orphan_nodes[0]
+        ));
+    }
+    None
+}
+
+fn pbf_element(element: osmpbf::Element<'_>, raw: &mut RawOsm, bad: &mut Option<String>) {
     use osmpbf::{Element, RelMemberType};
     match element {
         Element::Node(n) => {
-            raw.nodes.insert(n.id(), (n.lat(), n.lon()));
+            let tagged = n.tags().next().is_some();
+            pbf_node(raw, bad, n.id(), n.lat(), n.lon(), tagged);
         }
         Element::DenseNode(n) => {
-            raw.nodes.insert(n.id(), (n.lat(), n.lon()));
+            let tagged = n.tags().next().is_some();
+            pbf_node(raw, bad, n.id(), n.lat(), n.lon(), tagged);
         }
         Element::Way(w) => {
-            let building = w.tags().any(|(k, v)| is_building(k, v));
+            let (mut building, mut tagged) = (false, false);
+            for (k, v) in w.tags() {
+                tagged = true;
+                building |= is_building(k, v);
+            }
             // Files written with "locations on ways" carry node positions in the way.
             for (r, loc) in w.refs().zip(w.node_locations()) {
-                if loc.lat() != 0.0 || loc.lon() != 0.0 {
-                    raw.nodes.entry(r).or_insert((loc.lat(), loc.lon()));
+                let (lat, lon) = (loc.lat(), loc.lon());
+                if lat.abs() > 90.0 || lon.abs() > 180.0 || !(lat.is_finite() && lon.is_finite()) {
+                    bad.get_or_insert(format!(
+                        "way {}: node {r} with an impossible position {lat}, {lon}",
+                        w.id()
+                    ));
+                } else if lat != 0.0 || lon != 0.0 {
+                    raw.nodes.entry(r).or_insert((lat, lon));
                 }
             }
             let id = w.id();
@@ -154,11 +263,19 @@ fn pbf_element(element: osmpbf::Element<'_>, raw: &mut RawOsm, role_error: &mut 
                 RawWay {
                     refs: w.refs().collect(),
                     building,
+                    tagged,
                 },
             );
         }
         Element::Relation(r) => {
             raw.relations_read += 1;
+            for m in r.members() {
+                match m.member_type {
+                    RelMemberType::Way => raw.relation_ways.insert(m.member_id),
+                    RelMemberType::Node => raw.relation_nodes.insert(m.member_id),
+                    RelMemberType::Relation => false,
+                };
+            }
             let mut multipolygon = false;
             let mut building = false;
             for (k, v) in r.tags() {
@@ -177,7 +294,7 @@ fn pbf_element(element: osmpbf::Element<'_>, raw: &mut RawOsm, role_error: &mut 
                 let role = match m.role() {
                     Ok(role) => role,
                     Err(e) => {
-                        role_error.get_or_insert(format!(
+                        bad.get_or_insert(format!(
                             "relation {}: unreadable member role: {e}",
                             r.id()
                         ));

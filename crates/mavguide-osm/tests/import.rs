@@ -564,3 +564,82 @@ fn corrupt_or_truncated_xml_is_an_error_naming_the_file() {
         assert!(err.to_string().contains(name), "{err}");
     }
 }
+
+/// An OSM XML file of closed building ways, each given as its (lat, lon) corners.
+fn xml_buildings(dir: &tempfile::TempDir, name: &str, buildings: &[&[(f64, f64)]]) -> PathBuf {
+    let mut body = String::new();
+    let mut id = 0;
+    for (w, corners) in buildings.iter().enumerate() {
+        let first = id + 1;
+        for (lat, lon) in corners.iter() {
+            id += 1;
+            body += &format!("  <node id=\"{id}\" lat=\"{lat}\" lon=\"{lon}\"/>\n");
+        }
+        body += &format!("  <way id=\"{}\">\n", 100 + w);
+        for r in (first..=id).chain([first]) {
+            body += &format!("    <nd ref=\"{r}\"/>\n");
+        }
+        body += "    <tag k=\"building\" v=\"yes\"/>\n  </way>\n";
+    }
+    let path = dir.path().join(name);
+    std::fs::write(
+        &path,
+        format!("<?xml version='1.0' encoding='UTF-8'?>\n<osm version=\"0.6\">\n{body}</osm>\n"),
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn osm_data_across_the_antimeridian_is_an_error_naming_the_file_and_building() {
+    let dir = tempfile::tempdir().unwrap();
+    let east: &[(f64, f64)] = &[
+        (-16.8, 179.9990),
+        (-16.8, 179.9995),
+        (-16.7998, 179.9995),
+        (-16.7998, 179.9990),
+    ];
+    let west: &[(f64, f64)] = &[
+        (-16.8, -179.9995),
+        (-16.8, -179.9990),
+        (-16.7998, -179.9990),
+        (-16.7998, -179.9995),
+    ];
+    let across: &[(f64, f64)] = &[
+        (-16.8, 179.9998),
+        (-16.8, -179.9998),
+        (-16.7998, -179.9998),
+        (-16.7998, 179.9998),
+    ];
+    let path = xml_buildings(&dir, "taveuni.osm", &[east, across]);
+    let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+    assert!(matches!(err, OsmError::Unsupported { .. }), "{err}");
+    assert_eq!(
+        err.to_string(),
+        format!(
+            "{}: way 101 spans 360.0 degrees of longitude (from -179.9998 to 179.9998): it crosses the antimeridian (longitude ±180), which is not supported",
+            path.display()
+        )
+    );
+    let path = xml_buildings(&dir, "both-sides.osm", &[east, west]);
+    let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+    assert!(matches!(err, OsmError::Unsupported { .. }), "{err}");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("both-sides.osm: the buildings span 360.0 degrees of longitude, from -179.9995 (way 101) to 179.9995 (way 100)"),
+        "{msg}"
+    );
+    // A bbox on one side keeps one side: fine.
+    let opts = OsmOptions {
+        bbox: Some((179.99, -16.81, 180.0, -16.79)),
+        ..OsmOptions::default()
+    };
+    let city = import(&path, &opts);
+    assert_eq!(city.report.buildings_kept, 1);
+    assert!(
+        (city.origin.1 - 179.99925).abs() < 1e-9,
+        "{:?}",
+        city.origin
+    );
+    builds_cleanly(&city);
+}

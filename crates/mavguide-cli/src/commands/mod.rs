@@ -52,6 +52,7 @@ pub(super) fn map_options(args: &MapArgs) -> Result<MapOptions, Failure> {
         max_segment_m: args.max_segment,
         bbox: args.bbox,
         merge_gap_m: args.merge_gap,
+        allow_truncated: args.allow_truncated,
     })
 }
 
