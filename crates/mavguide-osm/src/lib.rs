@@ -394,8 +394,9 @@ fn kept_by_bbox(
 /// Longitudes beyond this span are no city: the antimeridian (±180) lies between them.
 const MAX_LON_SPAN_DEG: f64 = 180.0;
 
-/// Rejects a building spanning more than [`MAX_LON_SPAN_DEG`] of longitude, and buildings
-/// (those meeting the bbox, if there is one) that far apart: either crosses the antimeridian.
+/// Among the buildings meeting the bbox (all without one), rejects one spanning more than
+/// [`MAX_LON_SPAN_DEG`] of longitude, and any two that far apart: either crosses the
+/// antimeridian.
 fn check_longitudes(
     path: &Path,
     footprints: &[assemble::Footprint],
@@ -408,6 +409,12 @@ fn check_longitudes(
     let mut west: Option<(f64, &str)> = None;
     let mut east: Option<(f64, &str)> = None;
     for f in footprints {
+        let b = bounds_of(f);
+        let meets = bbox
+            .is_none_or(|(bw, bs, be, bn)| b[0] <= bn && b[2] >= bs && b[1] <= be && b[3] >= bw);
+        if !meets {
+            continue;
+        }
         let (mut w, mut e) = (f64::INFINITY, f64::NEG_INFINITY);
         for &(_, lon) in f.outers.iter().chain(&f.inners).flatten() {
             (w, e) = (w.min(lon), e.max(lon));
@@ -419,16 +426,11 @@ fn check_longitudes(
                 e - w
             )));
         }
-        let b = bounds_of(f);
-        let meets = bbox
-            .is_none_or(|(bw, bs, be, bn)| b[0] <= bn && b[2] >= bs && b[1] <= be && b[3] >= bw);
-        if meets {
-            if west.is_none_or(|(x, _)| w < x) {
-                west = Some((w, &f.source));
-            }
-            if east.is_none_or(|(x, _)| e > x) {
-                east = Some((e, &f.source));
-            }
+        if west.is_none_or(|(x, _)| w < x) {
+            west = Some((w, &f.source));
+        }
+        if east.is_none_or(|(x, _)| e > x) {
+            east = Some((e, &f.source));
         }
     }
     if let (Some((w, ws)), Some((e, es))) = (west, east) {

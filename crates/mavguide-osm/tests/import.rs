@@ -642,4 +642,18 @@ fn osm_data_across_the_antimeridian_is_an_error_naming_the_file_and_building() {
         city.origin
     );
     builds_cleanly(&city);
+    // A building across it outside the bbox does not stand in the way.
+    let helsinki: &[(f64, f64)] = &[
+        (60.0, 25.0),
+        (60.0, 25.0002),
+        (60.0001, 25.0002),
+        (60.0001, 25.0),
+    ];
+    let path = xml_buildings(&dir, "far.osm", &[across, helsinki]);
+    assert!(read_osm(&path, &OsmOptions::default(), &enu).is_err());
+    let opts = OsmOptions {
+        bbox: Some((24.9, 59.9, 25.1, 60.1)),
+        ..OsmOptions::default()
+    };
+    assert_eq!(import(&path, &opts).report.buildings_kept, 1);
 }
