@@ -12,7 +12,9 @@
 //! ellipsoid (geodetic -> ECEF -> ENU) at the centre of the map's lon/lat bounding box, or at
 //! [`MapOptions::origin`]. A top-level foreign member `"frame": "local"` says the coordinates
 //! are already `[east_m, north_m]`; any other `"frame"` value is an error. Any third (altitude)
-//! coordinate is ignored. Maps crossing the antimeridian are not supported.
+//! coordinate is ignored. Maps crossing the antimeridian are not supported: a ring or line, a
+//! feature, or the whole map spanning more than 180 degrees of longitude is an error naming it
+//! (a map split at ±180 as RFC 7946 asks has pieces near +180 and near -180: so is it).
 //!
 //! Feature indices in errors and warnings are 0-based positions in the file's `features` array
 //! (`feature 1` is the second feature); part and ring indices are 0-based too.
@@ -37,11 +39,15 @@ pub struct MapOptions {
     /// Split walls longer than this, metres (see [`BuildOptions::max_segment_m`]).
     pub max_segment_m: Option<f64>,
     /// OpenStreetMap files: keep only the buildings in this box, `(west, south, east, north)`
-    /// in degrees of longitude and latitude, clipped to it.
+    /// in degrees of longitude and latitude, clipped to it. It may be far wider than the data
+    /// (even the whole world): the projection is about the data kept, not the box.
     pub bbox: Option<(f64, f64, f64, f64)>,
     /// OpenStreetMap files: merge footprints closer than this, metres (`None`: 0.5 m). No aircraft
     /// flies between touching walls, and terraces and perimeter blocks are mapped house by house.
     pub merge_gap_m: Option<f64>,
+    /// OpenStreetMap `.osm.pbf` files: read one that looks truncated (see `docs/maps.md`) with a
+    /// warning, rather than refuse it.
+    pub allow_truncated: bool,
 }
 
 /// The frame the map's coordinates were given in.
@@ -279,8 +285,11 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
         problem,
     };
     let mut lonlat_box: Option<[f64; 4]> = None; // min lon, min lat, max lon, max lat
+                                                 // Per feature: (feature, west lon, its part, east lon, its part).
+    let mut extents: Vec<(usize, f64, usize, f64, usize)> = Vec::new();
     for p in &parts {
         for (r, ring) in p.rings.iter().enumerate() {
+            let (mut west, mut east) = (f64::INFINITY, f64::NEG_INFINITY);
             for (k, pos) in ring.iter().enumerate() {
                 if pos.len() < 2 {
                     return Err(err(
@@ -308,9 +317,38 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
                 }
                 let b = lonlat_box.get_or_insert([lon, lat, lon, lat]);
                 *b = [b[0].min(lon), b[1].min(lat), b[2].max(lon), b[3].max(lat)];
+                (west, east) = (west.min(lon), east.max(lon));
+            }
+            if west > east {
+                continue; // no positions (or a local frame)
+            }
+            if east - west > MAX_LON_SPAN_DEG {
+                return Err(err(
+                    p,
+                    r,
+                    format!(
+                        "{} spans {:.1} degrees of longitude (from {west} to {east}): it crosses \
+                         the antimeridian (longitude ±180), which is not supported",
+                        if p.polygon { "ring" } else { "line" },
+                        east - west
+                    ),
+                )
+                .into());
+            }
+            match extents.last_mut() {
+                Some(x) if x.0 == p.feature => {
+                    if west < x.1 {
+                        (x.1, x.2) = (west, p.part);
+                    }
+                    if east > x.3 {
+                        (x.3, x.4) = (east, p.part);
+                    }
+                }
+                _ => extents.push((p.feature, west, p.part, east, p.part)),
             }
         }
     }
+    check_longitudes(&extents)?;
     let frame = if local {
         Frame::Local
     } else {
@@ -378,6 +416,53 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
     })
 }
 
+/// Longitudes further apart than this are no city: the antimeridian (±180) lies between them.
+const MAX_LON_SPAN_DEG: f64 = 180.0;
+
+/// Rejects a feature whose parts, or a map whose features, span more than
+/// [`MAX_LON_SPAN_DEG`] of longitude: it crosses the antimeridian (split there as RFC 7946
+/// asks, its pieces lie near +180 and near -180), which one tangent plane cannot hold.
+/// `extents`: per feature, its west longitude and part, its east longitude and part.
+fn check_longitudes(extents: &[(usize, f64, usize, f64, usize)]) -> Result<(), MapError> {
+    let crossing = "it crosses the antimeridian (longitude ±180) or is wider than 180 degrees, \
+                    which is not supported";
+    for &(feature, west, pw, east, pe) in extents {
+        if east - west > MAX_LON_SPAN_DEG {
+            return Err(MapError {
+                feature: Some(feature),
+                part: 0,
+                ring: None,
+                problem: format!(
+                    "its parts span {:.1} degrees of longitude, from {west} (part {pw}) to {east} \
+                     (part {pe}): {crossing}",
+                    east - west
+                ),
+            });
+        }
+    }
+    let west = extents.iter().min_by(|a, b| a.1.total_cmp(&b.1));
+    let east = extents.iter().max_by(|a, b| a.3.total_cmp(&b.3));
+    if let (Some(w), Some(e)) = (west, east) {
+        if e.3 - w.1 > MAX_LON_SPAN_DEG {
+            return Err(MapError {
+                feature: None,
+                part: 0,
+                ring: None,
+                problem: format!(
+                    "the map spans {:.1} degrees of longitude, from {} (feature {}) to {} \
+                     (feature {}): {crossing}",
+                    e.3 - w.1,
+                    w.1,
+                    w.0,
+                    e.3,
+                    e.0
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// `"mavguide": {"area": [w, s, e, n]}` at the top level, checked.
 fn declared_area(
     foreign: Option<&JsonObject>,
@@ -407,8 +492,9 @@ fn declared_area(
 }
 
 /// Reads an OpenStreetMap file (`.osm` XML or `.osm.pbf`): its buildings, merged into blocks,
-/// projected onto the local tangent plane about `opts.origin` or the centre of the bbox (or of the
-/// buildings). Also returns the import's own report (counts, unreachable courtyards, the OSM
+/// projected onto the local tangent plane about `opts.origin` or the centre of what is kept (the
+/// buildings, cut to the bbox if there is one). The map's `area` is the bbox, cut down to the
+/// buildings where it reaches beyond them. Also returns the import's own report (counts, unreachable courtyards, the OSM
 /// ways and relations behind each block). Warnings name what was skipped and why.
 pub fn load_osm(
     path: &Path,
@@ -418,23 +504,26 @@ pub fn load_osm(
         bbox: opts.bbox,
         merge_gap_m: opts.merge_gap_m.unwrap_or(0.5),
         origin: opts.origin,
+        allow_truncated: opts.allow_truncated,
     };
     let city =
         mavguide_osm::read_osm(path, &osm_opts, &projection::geodetic_to_local).map_err(|e| {
             MapFileError::Parse {
                 path: path.to_path_buf(),
-                message: e.to_string(),
+                message: e.problem(),
             }
         })?;
-    let mut warnings: Vec<Warning> = city
-        .report
-        .skipped
-        .iter()
-        .map(|m| Warning {
+    let mut warnings: Vec<Warning> = Vec::new();
+    if let Some(why) = &city.report.truncated {
+        warnings.push(Warning {
             feature: None,
-            message: format!("skipped {m}"),
-        })
-        .collect();
+            message: format!("the file looks truncated ({why}); read anyway as asked"),
+        });
+    }
+    warnings.extend(city.report.skipped.iter().map(|m| Warning {
+        feature: None,
+        message: format!("skipped {m}"),
+    }));
     for (feature, area) in &city.report.unreachable_courtyards {
         warnings.push(Warning {
             feature: Some(*feature),
@@ -454,7 +543,7 @@ pub fn load_osm(
         error,
     })?;
     warnings.extend(build_warnings);
-    let area = opts.bbox.map(|(w, s, e, n)| {
+    let area = city.clip.map(|(w, s, e, n)| {
         let corners = [(s, w), (s, e), (n, w), (n, e)].map(|(lat, lon)| {
             projection::geodetic_to_local(lat, lon, city.origin.0, city.origin.1)
         });

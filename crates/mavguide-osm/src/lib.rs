@@ -13,11 +13,14 @@
 //!    [`ImportReport::skipped`] with their OSM ids.
 //! 2. **Projection**: the caller supplies the projection (`mavguide-maps` passes its WGS84
 //!    tangent-plane `geodetic_to_local`); this crate picks the origin: [`OsmOptions::origin`]
-//!    if given, else the centre of the bbox, else the centre of the buildings' lat/lon bounds.
-//!    It is returned in [`OsmCity::origin`].
+//!    if given, else the centre of what is kept: the lat/lon bounds of the buildings, each cut
+//!    to the bbox if there is one (not the bbox's centre: a bbox may be far wider than the data,
+//!    up to the whole world). It is returned in [`OsmCity::origin`].
 //! 3. **Clipping** to [`OsmOptions::bbox`] with `geo`'s boolean intersection: buildings that
-//!    meet the bbox are kept, cut to it (the bbox edges are densified to ≤ ~50 m pieces before
-//!    projection, so they follow the parallels and meridians).
+//!    meet the bbox are kept, cut to it. The bbox is first cut down to the bounds of the
+//!    buildings that meet it plus ~10 m ([`OsmCity::clip`]), so that only a city-sized box is
+//!    projected; its edges are densified to ≤ ~50 m pieces before projection, so they follow
+//!    the parallels and meridians.
 //! 4. **Merging** into blocks: footprints that overlap, touch (within 1 mm), or come within
 //!    [`OsmOptions::merge_gap_m`] of each other are united (no aircraft flies between touching
 //!    walls). Candidate pairs come from an R-tree over bounding boxes grown by the gap; a pair
@@ -40,6 +43,25 @@
 //!
 //! The output features are numbered `0..n` (part 0), one per block, in the order of the first
 //! source building of each block (ways in file order, then relations).
+//!
+//! **Truncated files.** An `.osm.pbf` cut mid-block fails to decode ([`OsmError::Corrupt`]),
+//! and an `.osm` XML file must end with `</osm>`. A PBF cut exactly at a block boundary is still
+//! a valid PBF: the format has no block count, no end marker and no checksum, and its header
+//! (bbox, features, replication info) says nothing of how much follows. What is left is the
+//! best evidence: elements come nodes, then ways, then relations, so a cut leaves behind the
+//! elements that were only there for what came after it. Such a file is refused
+//! ([`OsmError::Truncated`], unless [`OsmOptions::allow_truncated`]) when it has nodes and no
+//! ways or relations at all, or when more than 1% of its untagged ways are used by no relation,
+//! or more than 1% of its untagged nodes by no way or relation (real OSM data has a few such
+//! orphans). Ways whose nodes are missing and relations whose members are missing are not taken
+//! as evidence: a cut never removes what comes before, and an extract cut by area has them
+//! (the shipped Helsinki sample references 14 buildings' worth of absent nodes); those
+//! buildings are skipped and reported.
+//!
+//! **Positions.** Nodes must lie within latitude [-90, 90] and longitude [-180, 180]. A
+//! building spanning more than 180 degrees of longitude, or buildings kept on both sides of
+//! longitude ±180 (more than 180 degrees apart), are an error ([`OsmError::Unsupported`]):
+//! maps crossing the antimeridian cannot be projected onto one tangent plane here.
 //!
 //! Limits: the whole file is held in memory (city-sized extracts, not countries); only
 //! building footprints are read (no heights, no `building:part`, no walls or fences);
@@ -64,9 +86,12 @@ pub struct OsmOptions {
     /// Footprints closer than this are merged into one block, metres (default 0.5). Must be
     /// finite and ≥ 0; 0 merges only overlapping and touching footprints.
     pub merge_gap_m: f64,
-    /// The local frame's origin (lat, lon), degrees. `None`: the bbox centre, or without a bbox
-    /// the centre of the buildings' lat/lon bounds.
+    /// The local frame's origin (lat, lon), degrees. `None`: the centre of the lat/lon bounds
+    /// of the buildings kept (cut to the bbox, if there is one).
     pub origin: Option<(f64, f64)>,
+    /// Read a `.osm.pbf` that looks truncated (see [`OsmError::Truncated`]) rather than
+    /// refuse it; the evidence is then kept in [`ImportReport::truncated`].
+    pub allow_truncated: bool,
 }
 
 impl Default for OsmOptions {
@@ -75,9 +100,13 @@ impl Default for OsmOptions {
             bbox: None,
             merge_gap_m: 0.5,
             origin: None,
+            allow_truncated: false,
         }
     }
 }
+
+/// A box `(west, south, east, north)` in degrees of longitude and latitude.
+pub type Bbox = (f64, f64, f64, f64);
 
 /// The projection from degrees to local metres: `(lat, lon, origin_lat, origin_lon) -> Vec2`.
 /// `mavguide-maps` passes `&geodetic_to_local`.
@@ -91,6 +120,10 @@ pub struct OsmCity {
     pub features: Vec<MapFeature>,
     /// The local frame's origin (lat, lon), degrees.
     pub origin: (f64, f64),
+    /// The box the buildings were clipped to, `(west, south, east, north)` in degrees: the
+    /// requested bbox, cut down to the bounds of the buildings that meet it (plus about 10 m)
+    /// where it reaches beyond them. `None` without a bbox.
+    pub clip: Option<(f64, f64, f64, f64)>,
     /// What was read, kept, merged and skipped.
     pub report: ImportReport,
 }
@@ -114,6 +147,8 @@ pub struct ImportReport {
     pub block_sources: Vec<Vec<String>>,
     /// Buildings and blocks left out or changed, and why, naming OSM ids.
     pub skipped: Vec<String>,
+    /// Why the file looks truncated, when it was read anyway ([`OsmOptions::allow_truncated`]).
+    pub truncated: Option<String>,
 }
 
 /// Why an OSM file could not be imported. Every variant names the file.
@@ -136,12 +171,31 @@ pub enum OsmError {
         /// What is wrong.
         message: String,
     },
+    /// A `.osm.pbf` that reads without error but looks cut off at a block boundary: what is
+    /// left of it was only there for elements that are missing (see the crate docs, "Truncated
+    /// files"). [`OsmOptions::allow_truncated`] reads it anyway.
+    #[error("{}: the file looks truncated: {message} (--allow-truncated reads what is there)", path.display())]
+    Truncated {
+        /// The file.
+        path: PathBuf,
+        /// The evidence.
+        message: String,
+    },
     /// Nothing to import: no buildings in the file, or none inside the bbox.
     #[error("{}: {message}", path.display())]
     Empty {
         /// The file.
         path: PathBuf,
         /// What is missing.
+        message: String,
+    },
+    /// The data cannot be one local map: it crosses the antimeridian (longitude ±180), or spans
+    /// more than 180 degrees of longitude. Names the building(s).
+    #[error("{}: {message}", path.display())]
+    Unsupported {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
         message: String,
     },
     /// The options are unusable (a bad bbox, origin or merge gap).
@@ -152,6 +206,24 @@ pub enum OsmError {
         /// What is wrong.
         message: String,
     },
+}
+
+impl OsmError {
+    /// The message without the file's path (which [`std::fmt::Display`] puts first), for
+    /// callers that name the file themselves.
+    pub fn problem(&self) -> String {
+        let full = self.to_string();
+        let path = match self {
+            OsmError::Io { path, .. }
+            | OsmError::Corrupt { path, .. }
+            | OsmError::Truncated { path, .. }
+            | OsmError::Empty { path, .. }
+            | OsmError::Unsupported { path, .. }
+            | OsmError::Options { path, .. } => path,
+        };
+        let prefix = format!("{}: ", path.display());
+        full.strip_prefix(&prefix).unwrap_or(&full).to_string()
+    }
 }
 
 fn check_options(path: &Path, opts: &OsmOptions) -> Result<(), OsmError> {
@@ -205,6 +277,15 @@ pub fn read_osm(
         relations_read: raw.relations_read,
         ..ImportReport::default()
     };
+    if let Some(why) = &raw.truncated {
+        if !opts.allow_truncated {
+            return Err(OsmError::Truncated {
+                path: path.to_path_buf(),
+                message: why.clone(),
+            });
+        }
+        report.truncated = Some(why.clone());
+    }
     let found = assemble::find_buildings(&raw, &mut report.skipped);
     drop(raw);
     report.buildings_found = found.buildings_found;
@@ -218,20 +299,27 @@ pub fn read_osm(
             ),
         });
     }
-    let origin = opts
-        .origin
-        .or_else(|| opts.bbox.map(|(w, s, e, n)| ((s + n) / 2.0, (w + e) / 2.0)))
-        .unwrap_or_else(|| centre_of(&found.footprints));
-    let city = merge::build_blocks(found.footprints, opts, origin, project, &mut report);
+    check_longitudes(path, &found.footprints, opts.bbox)?;
+    let (origin, clip) = match opts.bbox {
+        None => (
+            opts.origin
+                .unwrap_or_else(|| centre_of(found.footprints.iter())),
+            None,
+        ),
+        Some(bbox) => {
+            let Some((centre, clip)) = kept_by_bbox(&found.footprints, bbox) else {
+                return Err(none_in_bbox(path, bbox, report.buildings_found));
+            };
+            (opts.origin.unwrap_or(centre), Some(clip))
+        }
+    };
+    let city = merge::build_blocks(found.footprints, opts, clip, origin, project, &mut report);
     if city.is_empty() {
-        return Err(OsmError::Empty {
-            path: path.to_path_buf(),
-            message: match opts.bbox {
-                Some((w, s, e, n)) => format!(
-                    "none of the {} buildings lies inside the bbox {w},{s},{e},{n}",
-                    report.buildings_found
-                ),
-                None => "no building survived clean-up".to_string(),
+        return Err(match opts.bbox {
+            Some(bbox) => none_in_bbox(path, bbox, report.buildings_found),
+            None => OsmError::Empty {
+                path: path.to_path_buf(),
+                message: "no building survived clean-up".to_string(),
             },
         });
     }
@@ -239,16 +327,129 @@ pub fn read_osm(
     Ok(OsmCity {
         features: city,
         origin,
+        clip,
         report,
     })
 }
 
+fn none_in_bbox(path: &Path, (w, s, e, n): (f64, f64, f64, f64), found: usize) -> OsmError {
+    OsmError::Empty {
+        path: path.to_path_buf(),
+        message: format!("none of the {found} buildings lies inside the bbox {w},{s},{e},{n}"),
+    }
+}
+
+/// The bbox is cut down to the buildings that meet it plus this margin, degrees, before it is
+/// projected: a bbox far wider than the data (the whole world) cannot be projected onto one
+/// tangent plane, and need not be.
+const CLIP_MARGIN_DEG: f64 = 1e-4;
+
+/// Lat/lon bounds `(south, west, north, east)` of a footprint (its outer rings).
+fn bounds_of(f: &assemble::Footprint) -> [f64; 4] {
+    let mut b = [f64::MAX, f64::MAX, f64::MIN, f64::MIN];
+    for &(lat, lon) in f.outers.iter().flatten() {
+        b = [b[0].min(lat), b[1].min(lon), b[2].max(lat), b[3].max(lon)];
+    }
+    b
+}
+
+/// For a bbox `(w, s, e, n)`: the centre (lat, lon) of what it keeps (the buildings' bounds
+/// cut to the bbox) and the box to clip with (the bbox cut down to the bounds of the buildings
+/// that meet it, grown by [`CLIP_MARGIN_DEG`]); `None` if no building's bounds meet the bbox.
+fn kept_by_bbox(
+    footprints: &[assemble::Footprint],
+    (w, s, e, n): Bbox,
+) -> Option<((f64, f64), Bbox)> {
+    let mut kept: Option<[f64; 4]> = None;
+    let mut reach: Option<[f64; 4]> = None;
+    let union = |acc: &mut Option<[f64; 4]>, b: [f64; 4]| {
+        let a = acc.get_or_insert(b);
+        *a = [
+            a[0].min(b[0]),
+            a[1].min(b[1]),
+            a[2].max(b[2]),
+            a[3].max(b[3]),
+        ];
+    };
+    for b in footprints.iter().map(bounds_of) {
+        if b[0] <= n && b[2] >= s && b[1] <= e && b[3] >= w {
+            union(
+                &mut kept,
+                [b[0].max(s), b[1].max(w), b[2].min(n), b[3].min(e)],
+            );
+            union(&mut reach, b);
+        }
+    }
+    let (k, r) = (kept?, reach?);
+    let m = CLIP_MARGIN_DEG;
+    let clip = (
+        w.max(r[1] - m),
+        s.max(r[0] - m),
+        e.min(r[3] + m),
+        n.min(r[2] + m),
+    );
+    Some((((k[0] + k[2]) / 2.0, (k[1] + k[3]) / 2.0), clip))
+}
+
+/// Longitudes beyond this span are no city: the antimeridian (±180) lies between them.
+const MAX_LON_SPAN_DEG: f64 = 180.0;
+
+/// Among the buildings meeting the bbox (all without one), rejects one spanning more than
+/// [`MAX_LON_SPAN_DEG`] of longitude, and any two that far apart: either crosses the
+/// antimeridian.
+fn check_longitudes(
+    path: &Path,
+    footprints: &[assemble::Footprint],
+    bbox: Option<Bbox>,
+) -> Result<(), OsmError> {
+    let unsupported = |message: String| OsmError::Unsupported {
+        path: path.to_path_buf(),
+        message,
+    };
+    let mut west: Option<(f64, &str)> = None;
+    let mut east: Option<(f64, &str)> = None;
+    for f in footprints {
+        let b = bounds_of(f);
+        let meets = bbox
+            .is_none_or(|(bw, bs, be, bn)| b[0] <= bn && b[2] >= bs && b[1] <= be && b[3] >= bw);
+        if !meets {
+            continue;
+        }
+        let (mut w, mut e) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &(_, lon) in f.outers.iter().chain(&f.inners).flatten() {
+            (w, e) = (w.min(lon), e.max(lon));
+        }
+        if e - w > MAX_LON_SPAN_DEG {
+            return Err(unsupported(format!(
+                "{} spans {:.1} degrees of longitude (from {w} to {e}): it crosses the antimeridian (longitude ±180), which is not supported",
+                f.source,
+                e - w
+            )));
+        }
+        if west.is_none_or(|(x, _)| w < x) {
+            west = Some((w, &f.source));
+        }
+        if east.is_none_or(|(x, _)| e > x) {
+            east = Some((e, &f.source));
+        }
+    }
+    if let (Some((w, ws)), Some((e, es))) = (west, east) {
+        if e - w > MAX_LON_SPAN_DEG {
+            return Err(unsupported(format!(
+                "the buildings span {:.1} degrees of longitude, from {w} ({ws}) to {e} ({es}): the map crosses the antimeridian (longitude ±180) or is wider than 180 degrees, which is not supported",
+                e - w
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Centre of the lat/lon bounds of all footprint vertices.
-fn centre_of(footprints: &[assemble::Footprint]) -> (f64, f64) {
+fn centre_of<'a>(footprints: impl Iterator<Item = &'a assemble::Footprint>) -> (f64, f64) {
     let (mut lo, mut hi) = ((f64::MAX, f64::MAX), (f64::MIN, f64::MIN));
-    for p in footprints.iter().flat_map(|f| f.outers.iter().flatten()) {
-        lo = (lo.0.min(p.0), lo.1.min(p.1));
-        hi = (hi.0.max(p.0), hi.1.max(p.1));
+    for b in footprints.map(bounds_of) {
+        lo = (lo.0.min(b[0]), lo.1.min(b[1]));
+        hi = (hi.0.max(b[2]), hi.1.max(b[3]));
     }
     ((lo.0 + hi.0) / 2.0, (lo.1 + hi.1) / 2.0)
 }

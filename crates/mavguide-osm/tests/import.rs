@@ -134,13 +134,20 @@ fn helsinki_bbox_clips_to_a_smaller_city() {
         ..OsmOptions::default()
     };
     let city = import(&sample(), &opts);
-    assert!((city.origin.0 - 60.167).abs() < 1e-12 && (city.origin.1 - 24.946).abs() < 1e-12);
+    // The origin is the centre of what is kept: the data fills the bbox, so near its centre.
+    let (lat0, lon0) = city.origin;
+    assert!(
+        (lat0 - 60.167).abs() < 2e-4 && (lon0 - 24.946).abs() < 2e-4,
+        "{lat0}, {lon0}"
+    );
+    // The data reaches beyond the bbox on every side: the clip box is the bbox.
+    assert_eq!(city.clip, Some(bbox));
     let r = &city.report;
     assert!(r.buildings_kept > 0 && r.buildings_kept < 218, "{r:?}");
     // Everything lies inside the projected bbox (with 1 cm slack).
     let (sw, ne) = (
-        enu(bbox.1, bbox.0, 60.167, 24.946),
-        enu(bbox.3, bbox.2, 60.167, 24.946),
+        enu(bbox.1, bbox.0, lat0, lon0),
+        enu(bbox.3, bbox.2, lat0, lon0),
     );
     for f in &city.features {
         for p in rings_of(&city, f.index).iter().flatten() {
@@ -151,6 +158,56 @@ fn helsinki_bbox_clips_to_a_smaller_city() {
             );
         }
     }
+    builds_cleanly(&city);
+}
+
+#[test]
+fn a_bbox_wider_than_the_data_keeps_it_all_about_the_same_origin() {
+    let whole = import(&sample(), &OsmOptions::default());
+    assert_eq!(whole.clip, None);
+    for bbox in [(-180.0, -90.0, 180.0, 90.0), (24.0, 60.0, 26.0, 61.0)] {
+        let opts = OsmOptions {
+            bbox: Some(bbox),
+            ..OsmOptions::default()
+        };
+        let city = import(&sample(), &opts);
+        let r = &city.report;
+        assert_eq!(
+            (r.buildings_kept, r.blocks_after_merge),
+            (218, 62),
+            "{bbox:?}"
+        );
+        assert_eq!(
+            r.unreachable_courtyards,
+            whole.report.unreachable_courtyards
+        );
+        // Projected about the data, not the bbox's centre: the very same city.
+        assert_eq!(city.origin, whole.origin, "{bbox:?}");
+        assert_eq!(city.features, whole.features, "{bbox:?}");
+        // The clip box is the data's bounds plus the margin, inside the bbox.
+        let (w, s, e, n) = city.clip.unwrap();
+        assert!(
+            w > 24.93 && s > 60.16 && e < 24.96 && n < 60.18,
+            "{:?}",
+            city.clip
+        );
+        builds_cleanly(&city);
+    }
+    // A bbox reaching past the data on one side only: the kept part's centre is the origin.
+    let opts = OsmOptions {
+        bbox: Some((24.946, 60.0, 30.0, 61.0)),
+        ..OsmOptions::default()
+    };
+    let city = import(&sample(), &opts);
+    assert!(city.report.buildings_kept < 218);
+    let (w, _, e, _) = city.clip.unwrap();
+    assert_eq!(w, 24.946);
+    assert!(e < 24.96);
+    assert!(
+        (city.origin.1 - (24.946 + e) / 2.0).abs() < 2e-4,
+        "{:?}",
+        city.origin
+    );
     builds_cleanly(&city);
 }
 
@@ -506,4 +563,97 @@ fn corrupt_or_truncated_xml_is_an_error_naming_the_file() {
         assert!(matches!(err, OsmError::Corrupt { .. }), "{name}: {err}");
         assert!(err.to_string().contains(name), "{err}");
     }
+}
+
+/// An OSM XML file of closed building ways, each given as its (lat, lon) corners.
+fn xml_buildings(dir: &tempfile::TempDir, name: &str, buildings: &[&[(f64, f64)]]) -> PathBuf {
+    let mut body = String::new();
+    let mut id = 0;
+    for (w, corners) in buildings.iter().enumerate() {
+        let first = id + 1;
+        for (lat, lon) in corners.iter() {
+            id += 1;
+            body += &format!("  <node id=\"{id}\" lat=\"{lat}\" lon=\"{lon}\"/>\n");
+        }
+        body += &format!("  <way id=\"{}\">\n", 100 + w);
+        for r in (first..=id).chain([first]) {
+            body += &format!("    <nd ref=\"{r}\"/>\n");
+        }
+        body += "    <tag k=\"building\" v=\"yes\"/>\n  </way>\n";
+    }
+    let path = dir.path().join(name);
+    std::fs::write(
+        &path,
+        format!("<?xml version='1.0' encoding='UTF-8'?>\n<osm version=\"0.6\">\n{body}</osm>\n"),
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn osm_data_across_the_antimeridian_is_an_error_naming_the_file_and_building() {
+    let dir = tempfile::tempdir().unwrap();
+    let east: &[(f64, f64)] = &[
+        (-16.8, 179.9990),
+        (-16.8, 179.9995),
+        (-16.7998, 179.9995),
+        (-16.7998, 179.9990),
+    ];
+    let west: &[(f64, f64)] = &[
+        (-16.8, -179.9995),
+        (-16.8, -179.9990),
+        (-16.7998, -179.9990),
+        (-16.7998, -179.9995),
+    ];
+    let across: &[(f64, f64)] = &[
+        (-16.8, 179.9998),
+        (-16.8, -179.9998),
+        (-16.7998, -179.9998),
+        (-16.7998, 179.9998),
+    ];
+    let path = xml_buildings(&dir, "taveuni.osm", &[east, across]);
+    let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+    assert!(matches!(err, OsmError::Unsupported { .. }), "{err}");
+    assert_eq!(
+        err.to_string(),
+        format!(
+            "{}: way 101 spans 360.0 degrees of longitude (from -179.9998 to 179.9998): it crosses the antimeridian (longitude ±180), which is not supported",
+            path.display()
+        )
+    );
+    let path = xml_buildings(&dir, "both-sides.osm", &[east, west]);
+    let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+    assert!(matches!(err, OsmError::Unsupported { .. }), "{err}");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("both-sides.osm: the buildings span 360.0 degrees of longitude, from -179.9995 (way 101) to 179.9995 (way 100)"),
+        "{msg}"
+    );
+    // A bbox on one side keeps one side: fine.
+    let opts = OsmOptions {
+        bbox: Some((179.99, -16.81, 180.0, -16.79)),
+        ..OsmOptions::default()
+    };
+    let city = import(&path, &opts);
+    assert_eq!(city.report.buildings_kept, 1);
+    assert!(
+        (city.origin.1 - 179.99925).abs() < 1e-9,
+        "{:?}",
+        city.origin
+    );
+    builds_cleanly(&city);
+    // A building across it outside the bbox does not stand in the way.
+    let helsinki: &[(f64, f64)] = &[
+        (60.0, 25.0),
+        (60.0, 25.0002),
+        (60.0001, 25.0002),
+        (60.0001, 25.0),
+    ];
+    let path = xml_buildings(&dir, "far.osm", &[across, helsinki]);
+    assert!(read_osm(&path, &OsmOptions::default(), &enu).is_err());
+    let opts = OsmOptions {
+        bbox: Some((24.9, 59.9, 25.1, 60.1)),
+        ..OsmOptions::default()
+    };
+    assert_eq!(import(&path, &opts).report.buildings_kept, 1);
 }
