@@ -11,7 +11,7 @@
 //! falls between two samples.
 
 use crate::map::LocalMap;
-use mavguide_core::{TurnCapability, TurnState, YawRate};
+use mavguide_core::{TurnCapability, TurnState, Vec2, YawRate};
 
 /// Which way an escape turns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -70,16 +70,42 @@ pub fn escape_is_clear(
     g: &GuardSettings,
 ) -> bool {
     let rate = g.cap.usable_yaw_rate_rps;
-    // Settle into the turn (three lag time constants), then a full circle.
-    let turn_s = 2.0 * core::f64::consts::PI / rate + 3.0 * g.cap.yaw_lag_s;
     let hold_steps = libm::ceil(g.hold_s / g.sample_s) as usize;
-    let turn_steps = libm::ceil(turn_s / g.sample_s) as usize;
+    // Settle into the turn for five lag time constants (predicted step by step: the rate is then
+    // within 1 % of the command), then a full circle at the commanded rate, its points by
+    // rotation.
+    let settle_steps = libm::ceil(5.0 * g.cap.yaw_lag_s / g.sample_s) as usize;
     let escape = YawRate::from_rps(side.sign() * rate);
     let mut s = state;
-    for k in 0..hold_steps + turn_steps {
+    for k in 0..hold_steps + settle_steps {
         let cmd = if k < hold_steps { command } else { escape };
         s = s.advanced(cmd, g.sample_s, &g.cap);
         if map.is_near_point(s.position) {
+            return false;
+        }
+    }
+    let r = escape.rps();
+    if libm::fabs(r) < 1e-6 {
+        return true;
+    }
+    // The circle the turn settles on: centre a radius V/r to the turn's side.
+    let radius = g.cap.speed_mps / r; // signed: positive = centre to the right
+    let h = s.heading.radians();
+    let centre = Vec2::new(
+        s.position.east + radius * libm::cos(h),
+        s.position.north - radius * libm::sin(h),
+    );
+    let mut offset = s.position - centre;
+    let dpsi = r * g.sample_s;
+    let (sd, cd) = (libm::sin(dpsi), libm::cos(dpsi));
+    let steps = libm::ceil(2.0 * core::f64::consts::PI / libm::fabs(dpsi)) as usize;
+    for _ in 0..steps {
+        // Clockwise rotation by dpsi (east/north axes, north up) for a right turn.
+        offset = Vec2::new(
+            offset.east * cd + offset.north * sd,
+            -offset.east * sd + offset.north * cd,
+        );
+        if map.is_near_point(centre + offset) {
             return false;
         }
     }
@@ -90,7 +116,7 @@ pub fn escape_is_clear(
 mod tests {
     use super::*;
     use crate::map::Chunk;
-    use mavguide_core::{Heading, Vec2};
+    use mavguide_core::Heading;
     extern crate std;
     use std::vec;
 
@@ -156,5 +182,22 @@ mod tests {
             Side::Left,
             &hold
         ));
+    }
+
+    #[test]
+    fn the_predicted_circle_is_the_one_the_turn_flies() {
+        // A single wall cell on the left circle (centre 6.25 m west, its far side 12.5 m
+        // west): the left escape meets it, the right one does not; a cell outside the circle
+        // is missed.
+        let g = settings();
+        let mut slots = vec![Chunk::EMPTY; 256];
+        let mut on = LocalMap::new(&mut slots, 0.5);
+        on.mark(crate::map::cell_of(Vec2::new(-12.5, 0.0)));
+        assert!(!escape_is_clear(&on, north(), YawRate::ZERO, Side::Left, &g));
+        assert!(escape_is_clear(&on, north(), YawRate::ZERO, Side::Right, &g));
+        let mut slots2 = vec![Chunk::EMPTY; 256];
+        let mut off = LocalMap::new(&mut slots2, 0.5);
+        off.mark(crate::map::cell_of(Vec2::new(-15.0, 0.0)));
+        assert!(escape_is_clear(&off, north(), YawRate::ZERO, Side::Left, &g));
     }
 }

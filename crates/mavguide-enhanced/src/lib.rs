@@ -96,9 +96,10 @@ pub struct EnhancedParams {
     pub no_escape_factor: f64,
     /// Pure-pursuit lookahead.
     pub lookahead_m: f64,
-    /// The path is planned again at least this often.
+    /// The path is planned again at least this often, and sooner when new walls block it, the
+    /// target moves, the aircraft strays from it or nears its end at the planning window's edge.
     pub replan_period_s: f64,
-    /// ...and not more often than this when new walls block it.
+    /// ...but not more often than this.
     pub replan_min_interval_s: f64,
     /// Neighbouring returns closer than this are taken to lie on one surface and the gap
     /// between them is marked as wall (a gap this narrow is no way through for the aircraft).
@@ -118,7 +119,7 @@ impl Default for EnhancedParams {
             near_wall_factor: 3.0,
             no_escape_factor: 5.0,
             lookahead_m: 8.0,
-            replan_period_s: 0.5,
+            replan_period_s: 2.0,
             replan_min_interval_s: 0.1,
             link_gap_m: 3.0,
             guard_sample_s: 0.04,
@@ -429,6 +430,21 @@ impl<'a> Enhanced<'a> {
         self.planned_target = input.target;
     }
 
+    /// True when the aircraft is more than `off_m` from the path, or within `end_m` of the end
+    /// of a path that stops at the planning window's edge.
+    fn path_stale(&self, position: Vec2, off_m: f64, end_m: f64) -> bool {
+        let pts = self.path.points();
+        if pts.len() < 2 {
+            return true;
+        }
+        if !self.path.reaches_target && pts[pts.len() - 1].distance(position) < end_m {
+            return true;
+        }
+        let k = self.progress.segment.min(pts.len() - 2);
+        let d = mavguide_core::geometry::point_segment_distance(position, pts[k], pts[k + 1]);
+        d > off_m
+    }
+
     /// The command the path asks for, and the heading it steers toward.
     fn follow(&mut self, input: &GuidanceInput<'_>) -> (YawRate, Heading) {
         let aim = if self.path.points().len() >= 2 {
@@ -522,11 +538,11 @@ impl Guidance for Enhanced<'_> {
         let since = input.t_s - self.last_plan_s;
         let target_moved = input.target.distance(self.planned_target).is_nan()
             || input.target.distance(self.planned_target) >= 2.0;
+        let may = since >= self.params.replan_min_interval_s;
         let due = since >= self.params.replan_period_s
             || target_moved
-            || (new_walls > 0
-                && since >= self.params.replan_min_interval_s
-                && self.path_blocked(input.position));
+            || (may && self.path_stale(input.position, 3.0, 40.0))
+            || (may && new_walls > 0 && self.path_blocked(input.position));
         if due {
             self.replan(input);
         }

@@ -27,6 +27,35 @@ use rayon::prelude::*;
 /// Every how many steps a batch keeps a point of each path (for loop detection and plots).
 pub const PATH_DECIMATION: usize = 10;
 
+/// Yaw-rate commands smaller than this, rad/s, are "straight" when turn reversals are counted.
+pub const TURN_DEAD_BAND_RPS: f64 = 0.05;
+
+/// The number of times the commanded turn changes direction over `samples`.
+pub fn turn_reversals(samples: &[mavguide_sim::Sample]) -> usize {
+    let mut last = 0.0f64;
+    let mut count = 0;
+    for s in samples {
+        let c = s.yaw_rate_cmd.rps();
+        if c.abs() < TURN_DEAD_BAND_RPS {
+            continue;
+        }
+        let sign = c.signum();
+        if last != 0.0 && sign != last {
+            count += 1;
+        }
+        last = sign;
+    }
+    count
+}
+
+fn per_second(count: usize, time_s: f64) -> f64 {
+    if time_s > 0.0 {
+        count as f64 / time_s
+    } else {
+        0.0
+    }
+}
+
 /// One judged run of a batch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunRecord {
@@ -52,6 +81,12 @@ pub struct RunRecord {
     pub transitions: usize,
     /// State changes per second of flight: the chatter measure.
     pub transitions_per_s: f64,
+    /// Changes of commanded turn direction (left to right or back; commands within
+    /// [`TURN_DEAD_BAND_RPS`] of zero count as neither): chatter measured the same way for
+    /// every guidance mode.
+    pub turn_reversals: usize,
+    /// Turn reversals per second of flight.
+    pub turn_reversals_per_s: f64,
     /// HEAD_TO_CORNER left with the aircraft heading more than 90 deg off the target (Fig. 5.2.3).
     pub missed_corners: usize,
     /// Failure mode (section 5.2).
@@ -154,6 +189,7 @@ fn fly_prepared(
         .map(|s| (s.t_s, s.position, s.heading))
         .collect();
     let transitions = result.transitions.len().saturating_sub(1);
+    let reversals = turn_reversals(&result.trajectory);
     let missed_corners = classify::missed_corners(&result.transitions, planned.target);
     let class = classify::classify(world, &result, &headings);
     let record = RunRecord {
@@ -167,11 +203,9 @@ fn fly_prepared(
         min_target_distance_m: result.min_target_distance_m,
         collision: result.collision,
         transitions,
-        transitions_per_s: if result.time_s > 0.0 {
-            transitions as f64 / result.time_s
-        } else {
-            0.0
-        },
+        transitions_per_s: per_second(transitions, result.time_s),
+        turn_reversals: reversals,
+        turn_reversals_per_s: per_second(reversals, result.time_s),
         missed_corners,
         class,
         path,

@@ -38,6 +38,8 @@ pub struct Summary {
     pub missed_corners: usize,
     /// Mean state changes per second (chatter).
     pub mean_transitions_per_s: f64,
+    /// Mean changes of commanded turn direction per second (chatter, for any guidance).
+    pub mean_turn_reversals_per_s: f64,
 }
 
 /// Wilson score interval for `k` successes in `n` trials at normal quantile `z` (1.96 for 95 %).
@@ -114,6 +116,11 @@ impl Summary {
                 .filter(|r| r.class == FailureClass::DeadEnd)
                 .count(),
             missed_corners: runs.iter().map(|r| r.missed_corners).sum(),
+            mean_turn_reversals_per_s: if runs.is_empty() {
+                0.0
+            } else {
+                runs.iter().map(|r| r.turn_reversals_per_s).sum::<f64>() / runs.len() as f64
+            },
             mean_transitions_per_s: if runs.is_empty() {
                 0.0
             } else {

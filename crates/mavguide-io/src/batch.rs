@@ -10,7 +10,7 @@ use std::path::Path;
 /// bit for bit.
 /// `scenario` (after it) holds, on the first row of each batch, the scenario its runs were flown
 /// with, as one line of JSON.
-pub const RUNS_HEADER: &str = "index,start_east_m,start_north_m,start_heading_deg,target_east_m,target_north_m,outcome,class,time_s,path_length_m,min_clearance_m,min_target_distance_m,transitions,transitions_per_s,missed_corners,collision_east_m,collision_north_m,collision_obstacle,start_heading_rad,scenario";
+pub const RUNS_HEADER: &str = "index,start_east_m,start_north_m,start_heading_deg,target_east_m,target_north_m,outcome,class,time_s,path_length_m,min_clearance_m,min_target_distance_m,transitions,transitions_per_s,missed_corners,collision_east_m,collision_north_m,collision_obstacle,start_heading_rad,turn_reversals_per_s,scenario";
 
 /// One batch (or one point of a sweep) for the CSV writer.
 pub struct BatchRows<'a> {
@@ -74,6 +74,7 @@ pub fn write_runs_csv(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), Inpu
                 cn,
                 co,
                 r.start.heading.radians().to_string(),
+                r.turn_reversals_per_s.to_string(),
                 match (&scenario, k) {
                     (Some(text), 0) => text.clone(),
                     _ => String::new(),
@@ -120,6 +121,8 @@ pub struct BatchReport {
     pub missed_corners: usize,
     /// Mean state changes per second.
     pub mean_transitions_per_s: f64,
+    /// Mean changes of commanded turn direction per second (an extension).
+    pub mean_turn_reversals_per_s: f64,
     /// The runs that did not reach, with their class.
     pub failures: Vec<FailureReport>,
     /// The starts skipped and why.
@@ -177,6 +180,7 @@ impl BatchReport {
             dead_ends: s.dead_ends,
             missed_corners: s.missed_corners,
             mean_transitions_per_s: s.mean_transitions_per_s,
+            mean_turn_reversals_per_s: s.mean_turn_reversals_per_s,
             failures: batch
                 .runs
                 .iter()

@@ -260,7 +260,7 @@ fn print_batch_table(
     println!();
     let param = sweep_param.as_deref().unwrap_or("");
     println!(
-        "{:>12} {:>5} {:>7} {:>8} {:>7} {:>17} {:>10} {:>10} {:>6} {:>7} {:>9}",
+        "{:>12} {:>5} {:>7} {:>8} {:>7} {:>17} {:>10} {:>10} {:>6} {:>7} {:>9} {:>9}",
         if param.is_empty() { "" } else { "value" },
         "runs",
         "reached",
@@ -271,11 +271,12 @@ fn print_batch_table(
         "miss med m",
         "loops",
         "missed",
-        "trans/s"
+        "trans/s",
+        "revers/s"
     );
     for (v, r) in sweep_values.iter().zip(reports) {
         println!(
-            "{:>12} {:>5} {:>7} {:>8} {:>7} {:>5.1}% ({:>4.1}-{:>5.1}) {:>10} {:>10} {:>6} {:>7} {:>9.3}",
+            "{:>12} {:>5} {:>7} {:>8} {:>7} {:>5.1}% ({:>4.1}-{:>5.1}) {:>10} {:>10} {:>6} {:>7} {:>9.3} {:>9.3}",
             v.as_deref().unwrap_or(""),
             r.runs,
             r.reached,
@@ -288,7 +289,8 @@ fn print_batch_table(
             fmt_m(r.median_min_target_distance_m),
             r.loops,
             r.missed_corners,
-            r.mean_transitions_per_s
+            r.mean_transitions_per_s,
+            r.mean_turn_reversals_per_s
         );
     }
     if !param.is_empty() {
