@@ -41,7 +41,7 @@ pub(crate) fn segment_meets_box(p: Vec2, q: Vec2, lo: [f64; 2], hi: [f64; 2]) ->
 pub(crate) fn point_box_distance(p: Vec2, lo: [f64; 2], hi: [f64; 2]) -> f64 {
     let de = (lo[0] - p.east).max(0.0).max(p.east - hi[0]);
     let dn = (lo[1] - p.north).max(0.0).max(p.north - hi[1]);
-    de.hypot(dn)
+    (de * de + dn * dn).sqrt()
 }
 
 /// True when some corner of the box `lo`..`hi` satisfies `a . (x - o) >= 0`, give or take a

@@ -108,7 +108,7 @@ pub use feasible::{
     start_is_feasible, Escape, Feasibility, FeasibilityOptions, Infeasible, Segment,
 };
 pub use paths::{
-    OptimalPath, SearchStats, ShortestPaths, INITIAL_WINDOW_PAD_M, INITIAL_WINDOW_RATIO,
+    OptimalPath, SearchStats, ShortestPaths, EXCESS_GROWTH, INITIAL_EXCESS_M, INITIAL_EXCESS_RATIO,
 };
 
 #[doc(no_inline)]

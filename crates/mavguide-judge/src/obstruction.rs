@@ -140,10 +140,21 @@ impl Obstruction {
     /// True when the segment `p`-`q` meets `Q`: comes within the test radius of a wall or
     /// into a cap. An R-tree query, stopping at the first blocker found.
     pub fn segment_blocked(&self, p: Vec2, q: Vec2) -> bool {
+        self.first_blocker(p, q).is_some()
+    }
+
+    /// The first blocker [`Self::segment_blocked`] finds, as an id for [`Self::blocks`].
+    pub fn first_blocker(&self, p: Vec2, q: Vec2) -> Option<u32> {
         self.tree
             .locate_with_selection_function(SegmentProbe { obs: self, p, q })
             .next()
-            .is_some()
+            .map(|b| b.item)
+    }
+
+    /// Does blocker `id` (from [`Self::first_blocker`]) meet the segment `p`-`q`? One exact
+    /// test: a cheap first try with the blocker of a neighbouring edge.
+    pub fn blocks(&self, id: u32, p: Vec2, q: Vec2) -> bool {
+        self.item_blocks(id as usize, p, q)
     }
 
     /// True when the point `p` is in `Q`.

@@ -3,6 +3,7 @@
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+use std::f64::consts::FRAC_PI_2;
 
 use mavguide_core::Vec2;
 use mavguide_world::World;
@@ -12,12 +13,15 @@ use rstar::{RTree, SelectionFunction, AABB};
 use crate::geom::{box_meets_half_plane, point_box_distance};
 use crate::obstruction::Obstruction;
 
-/// The first window is the ellipse of paths up to `INITIAL_WINDOW_RATIO x` the straight
-/// distance plus [`INITIAL_WINDOW_PAD_M`]; each failed window doubles. Tuning only: the answer
-/// is the same for any values.
-pub const INITIAL_WINDOW_RATIO: f64 = 1.25;
-/// See [`INITIAL_WINDOW_RATIO`], metres.
-pub const INITIAL_WINDOW_PAD_M: f64 = 25.0;
+/// The first window holds paths up to the straight distance plus an excess of
+/// `INITIAL_EXCESS_RATIO x` the straight distance plus [`INITIAL_EXCESS_M`]; each failed window
+/// multiplies the excess by [`EXCESS_GROWTH`] (which about doubles the ellipse's area). Tuning
+/// only: the answer is the same for any values.
+pub const INITIAL_EXCESS_RATIO: f64 = 0.05;
+/// See [`INITIAL_EXCESS_RATIO`], metres.
+pub const INITIAL_EXCESS_M: f64 = 25.0;
+/// See [`INITIAL_EXCESS_RATIO`].
+pub const EXCESS_GROWTH: f64 = 4.0;
 /// The search from the target side takes one step for this many of the search from the start:
 /// enough to notice quickly that a target is shut in (an enclosed courtyard), little enough to
 /// cost a fraction of the work otherwise.
@@ -45,6 +49,8 @@ pub struct SearchStats {
     pub pushes: usize,
     /// Visibility tests of edges against the inflated map (the expensive part).
     pub visibility_checks: usize,
+    /// Of those, the edges found blocked.
+    pub blocked: usize,
 }
 
 /// A path vertex: an outer vertex of a convex corner's cap, and the corner it bends around.
@@ -151,16 +157,18 @@ impl<'w> ShortestPaths<'w> {
         }
         let direct = from.distance(to);
         let widest = self.widest_window(from, to);
-        let mut limit = direct * INITIAL_WINDOW_RATIO + INITIAL_WINDOW_PAD_M;
+        let mut excess = direct * INITIAL_EXCESS_RATIO + INITIAL_EXCESS_M;
         loop {
-            if limit >= widest {
-                limit = f64::INFINITY;
-            }
+            let limit = if direct + excess >= widest {
+                f64::INFINITY
+            } else {
+                direct + excess
+            };
             stats.windows += 1;
             match self.windowed(from, to, limit, &mut stats) {
                 Some(path) => return (Some(path), stats),
                 None if limit == f64::INFINITY => return (None, stats),
-                None => limit *= 2.0,
+                None => excess *= EXCESS_GROWTH,
             }
         }
     }
@@ -220,6 +228,7 @@ impl<'w> ShortestPaths<'w> {
             stats.pops += s.stats.pops;
             stats.pushes += s.stats.pushes;
             stats.visibility_checks += s.stats.visibility_checks;
+            stats.blocked += s.stats.blocked;
         }
         outcome
     }
@@ -278,6 +287,8 @@ struct Search<'a, 'w> {
     /// Settled nodes: their `g` and parent (`NONE` for the origin); `g` is NaN until settled.
     g: Vec<f64>,
     parent: Vec<u32>,
+    /// The last two blockers found for edges at each node (`NONE`: none yet).
+    recent: Vec<[u32; 2]>,
     stats: SearchStats,
 }
 
@@ -299,6 +310,7 @@ impl<'a, 'w> Search<'a, 'w> {
             heap,
             g: vec![f64::NAN; n + 2],
             parent: vec![NONE; n + 2],
+            recent: vec![[NONE; 2]; n + 2],
             stats: SearchStats::default(),
         }
     }
@@ -331,15 +343,8 @@ impl<'a, 'w> Search<'a, 'w> {
         if self.settled(e.node) {
             return Step::Continue;
         }
-        if e.parent != NONE {
-            self.stats.visibility_checks += 1;
-            if self
-                .sp
-                .obs
-                .segment_blocked(self.pos(e.parent), self.pos(e.node))
-            {
-                return Step::Continue;
-            }
+        if e.parent != NONE && self.edge_blocked(e.parent, e.node) {
+            return Step::Continue;
         }
         self.g[e.node as usize] = e.g;
         self.parent[e.node as usize] = e.parent;
@@ -348,6 +353,33 @@ impl<'a, 'w> Search<'a, 'w> {
         }
         self.expand(e.node, e.g);
         Step::Continue
+    }
+
+    /// Is the edge `a`-`b` blocked? First tried against the blockers last found for edges at
+    /// either end (edges fanning out of one vertex are mostly blocked by the same few
+    /// buildings), then by an index query; the answer is the same either way.
+    fn edge_blocked(&mut self, a: u32, b: u32) -> bool {
+        self.stats.visibility_checks += 1;
+        let (pa, pb) = (self.pos(a), self.pos(b));
+        let obs = &self.sp.obs;
+        let seen = [self.recent[a as usize], self.recent[b as usize]];
+        let hit = seen
+            .iter()
+            .flatten()
+            .find(|&&id| id != NONE && obs.blocks(id, pa, pb))
+            .copied()
+            .or_else(|| obs.first_blocker(pa, pb));
+        let Some(id) = hit else {
+            return false;
+        };
+        self.stats.blocked += 1;
+        for n in [a, b] {
+            let r = &mut self.recent[n as usize];
+            if r[0] != id {
+                *r = [id, r[0]];
+            }
+        }
+        true
     }
 
     /// The path to the goal, once found.
@@ -365,16 +397,18 @@ impl<'a, 'w> Search<'a, 'w> {
         }
     }
 
-    /// How a path that reached vertex `u` may leave it: the side its corner is on (+1 left of
-    /// the arrival direction, -1 right) and the unit arrival direction. `None` at the origin
+    /// How a path that reached vertex `u` may leave it (see [`Exit`]); `None` at the origin
     /// (any direction).
-    fn arrival(&self, u: u32) -> Option<(f64, Vec2, Vec2)> {
+    fn arrival(&self, u: u32) -> Option<Exit> {
         let v = self.sp.vertices.get(u as usize)?;
-        let p = self.pos(self.parent[u as usize]);
-        let e = v.p - p;
+        let e = v.p - self.pos(self.parent[u as usize]);
         let e = e * (1.0 / e.norm());
         let c = v.corner - v.p;
-        Some((e.cross(c).signum(), e, c))
+        Some(Exit {
+            side: e.cross(c).signum(),
+            e,
+            c,
+        })
     }
 
     fn expand(&mut self, u: u32, g_u: f64) {
@@ -384,48 +418,29 @@ impl<'a, 'w> Search<'a, 'w> {
         // a little less than the vertex radius: lenient, so that rounding never prunes an
         // edge of a shortest path.
         let r = self.sp.obs.clearance_m;
-        let exits_ok = |d: Vec2, len: f64| match exit {
-            None => true,
-            Some((side, e, c)) => {
-                side * d.cross(c) >= r * len && side * e.cross(d) >= -TURN_TOL * len
-            }
-        };
         let goal_d = self.goal - pu;
         let goal_len = goal_d.norm();
-        if exits_ok(goal_d, goal_len) && g_u + goal_len <= self.limit {
+        if exit.is_none_or(|x| x.allows(goal_d, goal_len, r)) && g_u + goal_len <= self.limit {
             self.push(self.goal_id(), u, g_u + goal_len, g_u + goal_len);
         }
+        let sp = self.sp;
         let window = Window {
-            u: pu,
+            vertices: &sp.vertices,
+            u,
+            pu,
             g_u,
             goal: self.goal,
             limit: self.limit,
-            half_planes: exit.map(|(side, e, c)| {
-                [
-                    Vec2::new(-e.north, e.east) * side,
-                    Vec2::new(c.north, -c.east) * side,
-                ]
-            }),
+            r,
+            exit,
+            planes: exit.map(|x| x.half_planes(r)),
         };
-        let mut found = Vec::new();
-        for item in self.sp.tree.locate_with_selection_function(window) {
+        for item in sp.tree.locate_with_selection_function(window) {
             let w = item.data;
-            if w != u && !self.settled(w) {
-                found.push(w);
-            }
-        }
-        found.sort_unstable();
-        for w in found {
-            let vw = self.sp.vertices[w as usize];
-            let d = vw.p - pu;
-            let len = d.norm();
-            if len == 0.0 || !exits_ok(d, len) || d.cross(vw.corner - vw.p).abs() < r * len {
-                continue;
-            }
-            let g = g_u + len;
-            let f = g + vw.p.distance(self.goal);
-            if f <= self.limit {
-                self.push(w, u, g, f);
+            if !self.settled(w) {
+                let p = sp.vertices[w as usize].p;
+                let g = g_u + pu.distance(p);
+                self.push(w, u, g, g + p.distance(self.goal));
             }
         }
     }
@@ -436,33 +451,88 @@ impl<'a, 'w> Search<'a, 'w> {
     }
 }
 
-/// Selects the vertices an expansion of `u` may reach: inside the window (`g_u + |u - w| +
-/// |w - goal| <= limit`, by box distances for the tree's nodes) and on the side of the two
-/// half-planes through `u` a bend there allows.
-struct Window {
-    u: Vec2,
+/// How a taut path may leave the vertex it reached along unit direction `e`: the corner
+/// (at `c` from the vertex) is on `side` (+1 left, -1 right) of the arrival; the path must turn
+/// towards it (or go straight on), along a line that keeps the radius from the corner on the
+/// same side.
+#[derive(Clone, Copy, Debug)]
+struct Exit {
+    side: f64,
+    e: Vec2,
+    c: Vec2,
+}
+
+impl Exit {
+    /// May the path leave along `d` (of length `len`), keeping `r` from the corner?
+    fn allows(&self, d: Vec2, len: f64, r: f64) -> bool {
+        self.side * d.cross(self.c) >= r * len && self.side * self.e.cross(d) >= -TURN_TOL * len
+    }
+
+    /// Three half-planes through the vertex (normals `a`, `a . (x - u) >= 0`) whose
+    /// intersection holds every allowed exit: the turn towards the corner, and the wedge of
+    /// lines keeping `r` from it, of half-angle `pi / 2 - asin(r / |c|)` about the
+    /// perpendicular to `c` on the corner's side.
+    fn half_planes(&self, r: f64) -> [Vec2; 3] {
+        let rot = |v: Vec2, a: f64| {
+            let (s, c) = a.sin_cos();
+            Vec2::new(v.east * c - v.north * s, v.east * s + v.north * c)
+        };
+        let perp = |v: Vec2| Vec2::new(-v.north, v.east);
+        let c_len = self.c.norm();
+        let m = rot(self.c * (1.0 / c_len), -self.side * FRAC_PI_2);
+        // Widened a little (1e-6 rad): a pre-filter must never cut an allowed exit.
+        let half = FRAC_PI_2 - (r / c_len).min(1.0).asin() + 1e-6;
+        [
+            perp(self.e) * self.side,
+            perp(rot(m, -half)),
+            -perp(rot(m, half)),
+        ]
+    }
+}
+
+/// Selects the vertices an expansion of `u` may reach: for the tree's nodes, inside the window
+/// (`g_u + |u - w| + |w - goal| <= limit`, by box distances) and meeting the exit half-planes;
+/// for vertices, exactly: in the window, an allowed exit from `u`, tangent at the vertex.
+struct Window<'a> {
+    vertices: &'a [Vertex],
+    u: u32,
+    pu: Vec2,
     g_u: f64,
     goal: Vec2,
     limit: f64,
-    half_planes: Option<[Vec2; 2]>,
+    r: f64,
+    exit: Option<Exit>,
+    planes: Option<[Vec2; 3]>,
 }
 
-impl Window {
-    fn admits(&self, lo: [f64; 2], hi: [f64; 2]) -> bool {
-        self.g_u + point_box_distance(self.u, lo, hi) + point_box_distance(self.goal, lo, hi)
+impl Window<'_> {
+    fn admits_box(&self, lo: [f64; 2], hi: [f64; 2]) -> bool {
+        self.g_u + point_box_distance(self.pu, lo, hi) + point_box_distance(self.goal, lo, hi)
             <= self.limit
             && self
-                .half_planes
-                .is_none_or(|hp| hp.iter().all(|&a| box_meets_half_plane(lo, hi, self.u, a)))
+                .planes
+                .is_none_or(|hp| hp.iter().all(|&a| box_meets_half_plane(lo, hi, self.pu, a)))
+    }
+
+    fn admits_vertex(&self, w: u32) -> bool {
+        if w == self.u {
+            return false;
+        }
+        let v = &self.vertices[w as usize];
+        let d = v.p - self.pu;
+        let len = d.norm();
+        len > 0.0
+            && self.exit.is_none_or(|x| x.allows(d, len, self.r))
+            && d.cross(v.corner - v.p).abs() >= self.r * len
+            && self.g_u + len + v.p.distance(self.goal) <= self.limit
     }
 }
 
-impl SelectionFunction<GeomWithData<[f64; 2], u32>> for Window {
+impl SelectionFunction<GeomWithData<[f64; 2], u32>> for Window<'_> {
     fn should_unpack_parent(&self, envelope: &AABB<[f64; 2]>) -> bool {
-        self.admits(envelope.lower(), envelope.upper())
+        self.admits_box(envelope.lower(), envelope.upper())
     }
     fn should_unpack_leaf(&self, leaf: &GeomWithData<[f64; 2], u32>) -> bool {
-        let p = *leaf.geom();
-        self.admits(p, p)
+        self.admits_vertex(leaf.data)
     }
 }

@@ -336,3 +336,25 @@ fn random_small_maps_agree_with_the_reference() {
     }
     assert!(totals.0 > 200, "{totals:?}");
 }
+
+#[test]
+fn a_generated_city_agrees_with_the_reference() {
+    let city = mavguide_gen::generate_city(&mavguide_gen::Preset::ThesisEnv2.params(), 1).unwrap();
+    let [w, s, e, n] = city.area;
+    let world = World::build(city.features, &BuildOptions::default())
+        .unwrap()
+        .0;
+    let fast = ShortestPaths::new(&world, C);
+    // Perimeter starts to the opposite side, and one into the three-sided courtyard.
+    let mut points = vec![
+        Vec2::new(w, s),
+        Vec2::new(e, n),
+        Vec2::new((w + e) / 2.0, s),
+        Vec2::new((w + e) / 2.0, n),
+        Vec2::new(w, (s + n) / 2.0),
+        Vec2::new(e, (s + n) / 2.0),
+    ];
+    points.retain(|&p| fast.is_free(p));
+    let (some, _) = agree(&world, C, &points);
+    assert!(some >= 20, "{some}");
+}
