@@ -37,16 +37,18 @@
 //! clearance plus `slack`, `slack = 1e-9 m + 1e-14 x` the map's largest coordinate.
 //!
 //! **Search.** A* from the start with the straight-line distance to the target, in a window:
-//! only vertices `w` with `g + |u w| + |w to| <= L` are considered, `L` an assumed bound
-//! (`1.25 x` the straight distance `+ 25 m`, doubled until it holds, unbounded once the
-//! window would hold every vertex). It is exact: a path no longer than `L` lies inside the
-//! ellipse `|p - from| + |p - to| <= L`, so if the windowed search finds one it is the
-//! shortest of all, and if it finds none there is none within `L`. Edges are generated from
-//! the vertex index (window and bend half-planes as R-tree selection), pruned unless tangent
-//! at both ends and turning around the corner at the bend (exact: a taut path does both),
-//! and checked for visibility (an R-tree query over walls and caps) only when popped for a
-//! vertex not yet settled. A second search from the target, one step in four, runs dry fast
-//! when the target is shut in, proving `None` without exploring the rest of the city.
+//! only edges to vertices `w` with `g + |u w| + |w to| <= L` are considered, `L` an assumed
+//! bound (the straight distance `D` plus an excess of `0.05 D + 25 m`, the excess times 4
+//! until it holds, unbounded once the window would hold every vertex). It is exact: every
+//! point `p` of a path no longer than `L` has `|p - from| + |p - to| <= L` (the ellipse), and
+//! A* with a consistent heuristic prunes no edge of it, so a path found is the shortest of
+//! all and none found means none within `L`. Edges are generated from the vertex index (the
+//! window and the bend's wedge as R-tree selection), kept only when tangent at both ends and
+//! turning around the corner at the bend (exact: a taut path does both), and checked for
+//! visibility (an R-tree query over walls and caps, tried first against the blockers last
+//! found at either end) only when popped for a vertex not yet settled. A second search from
+//! the target, one step in four, runs dry fast when the target is shut in (an enclosed
+//! courtyard), proving `None` without exploring the rest of the city.
 //!
 //! # Feasible starts
 //!
@@ -61,8 +63,9 @@
 //! with `r` widened again by a bound on the lag's leftover drift, so a clear verdict is never
 //! optimistic. Beyond this horizon a start is called infeasible: needing more than 3 segments
 //! (e.g. a slalom), a straight longer than 32 s before there is room to circle, or a finer
-//! timing than the doubling durations offer. The work is bounded: at most about 3,000
-//! manoeuvres for a usable rate of 1 rad/s.
+//! timing than the doubling durations offer. The work is bounded: at the defaults and a usable
+//! rate of 1 rad/s (five turn durations), at most 2,719 lead-ins and 3,848 loiter checks of at
+//! most 166 steps each (`settle + 2 pi / rate`); most branches end at their first collision.
 //!
 //! ```
 //! use mavguide_core::{Heading, TurnCapability, Vec2};

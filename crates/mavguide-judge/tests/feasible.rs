@@ -147,16 +147,30 @@ fn a_long_corridor_is_flown_to_its_end() {
     let p = Vec2::new(0.0, 20.0);
     let f = start_is_feasible(&w, p, Heading::NORTH, &CAP, R);
     fly_escape(&w, p, Heading::NORTH, &f);
-    // A corridor longer than the horizon's longest straight, closed at its end, is called
-    // infeasible even though it is (the horizon is conservative).
+    // Closed at its far end: no way to turn round in 12 m, truly infeasible.
     let w = world(vec![line(&[
         (-6.0, 0.0),
-        (-6.0, 600.0),
-        (6.0, 600.0),
+        (-6.0, 250.0),
+        (6.0, 250.0),
         (6.0, 0.0),
     ])]);
-    let f = start_is_feasible(&w, Vec2::new(0.0, 20.0), Heading::NORTH, &CAP, R);
+    let f = start_is_feasible(&w, p, Heading::NORTH, &CAP, R);
     assert!(!f.is_feasible(), "{f:?}");
+    // Open, but 600 m long: flying straight out for 58 s would escape, but that is beyond the
+    // horizon's longest straight (32 s), so the judge calls it infeasible (conservative).
+    let w = world(vec![
+        line(&[(-6.0, 0.0), (-6.0, 600.0)]),
+        line(&[(6.0, 0.0), (6.0, 600.0)]),
+    ]);
+    let f = start_is_feasible(&w, p, Heading::NORTH, &CAP, R);
+    assert!(!f.is_feasible(), "{f:?}");
+    // With a longer straight allowed it is found.
+    let opts = FeasibilityOptions {
+        longest_straight_s: 64.0,
+        ..Default::default()
+    };
+    let f = opts.check(&w, p, Heading::NORTH, &CAP, R);
+    fly_escape(&w, p, Heading::NORTH, &f);
 }
 
 #[test]

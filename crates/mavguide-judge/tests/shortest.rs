@@ -358,3 +358,32 @@ fn a_generated_city_agrees_with_the_reference() {
     let (some, _) = agree(&world, C, &points);
     assert!(some >= 20, "{some}");
 }
+
+#[test]
+fn odd_clearances_do_not_panic() {
+    let w = world(vec![
+        polygon(vec![rect(-10.0, -10.0, 10.0, 10.0)]),
+        MapGeometry::LineString(vec![Vec2::new(30.0, -5.0), Vec2::new(30.0, 5.0)]),
+    ]);
+    let (a, b) = (Vec2::new(0.0, -40.0), Vec2::new(0.0, 40.0));
+    for c in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        // Taken as 0: round the corners themselves, 2 x sqrt(10^2 + 30^2) + 20.
+        let sp = ShortestPaths::new(&w, c);
+        assert_eq!(sp.clearance_m(), 0.0);
+        let p = sp.shortest(a, b).unwrap();
+        let around = 2.0 * (100.0_f64 + 900.0).sqrt() + 20.0;
+        assert!((p.length_m - around).abs() < 1e-6, "{c}: {p:?}");
+    }
+    // A clearance wider than the map: ends on it are too close, ends far out go round the
+    // whole blob.
+    let sp = ShortestPaths::new(&w, 1000.0);
+    assert!(sp.shortest(a, b).is_none());
+    let (far_a, far_b) = (Vec2::new(-3000.0, 0.0), Vec2::new(3000.0, 0.0));
+    let p = sp.shortest(far_a, far_b).unwrap();
+    assert!(p.length_m > 6000.0 && p.waypoints.len() > 2, "{p:?}");
+    agree(&w, 1000.0, &[a, far_a, far_b, Vec2::new(0.0, 2500.0)]);
+    // The same point twice, and a clearance that leaves the gap to the free wall open.
+    let sp = ShortestPaths::new(&w, 9.0);
+    assert_eq!(sp.shortest(a, a).unwrap().length_m, 0.0);
+    agree(&w, 9.0, &[a, b, Vec2::new(50.0, 0.0), Vec2::new(20.0, 0.0)]);
+}
