@@ -240,21 +240,40 @@ fn unknown_option_and_bad_numbers_are_usage_errors() {
 }
 
 #[test]
-fn unimplemented_guidance_is_reported_not_faked() {
-    let map = examples().join("single-building.geojson");
+fn an_unknown_guidance_mode_or_a_mismatched_sensor_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        examples().join("single-building.geojson"),
+        dir.path().join("m.geojson"),
+    )
+    .unwrap();
+    let s = write(
+        dir.path(),
+        "s.toml",
+        "map = \"m.geojson\"\n[target]\nposition = [0, 200]\n[guidance]\nmode = \"bug3\"\n",
+    );
+    let e = fails_with_2(&["run", s.to_str().unwrap()]);
+    assert!(e.contains("bug3") && e.contains("`enhanced`"), "{e}");
+    // The thesis's automaton reads wall segments: a scan cannot feed it.
+    let map = dir.path().join("m.geojson");
     let e = fails_with_2(&[
         "run",
         "--map",
         map.to_str().unwrap(),
         "--target",
         "0,200",
-        "--guidance",
-        "enhanced",
+        "--sensor",
+        "scan",
     ]);
-    assert!(
-        e.contains("enhanced") && e.contains("not implemented"),
-        "{e}"
+    assert!(e.contains("sensor.kind") && e.contains("thesis"), "{e}");
+    // An enhanced parameter out of range names it.
+    let s = write(
+        dir.path(),
+        "e.toml",
+        "map = \"m.geojson\"\n[target]\nposition = [0, 200]\n[guidance]\nmode = \"enhanced\"\nturn_rate_fraction = 1.5\n",
     );
+    let e = fails_with_2(&["run", s.to_str().unwrap()]);
+    assert!(e.contains("turn_rate_fraction"), "{e}");
 }
 
 #[test]

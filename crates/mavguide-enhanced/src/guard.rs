@@ -69,6 +69,32 @@ pub fn escape_is_clear(
     side: Side,
     g: &GuardSettings,
 ) -> bool {
+    first_contact_s(map, state, command, side, g, Layer::Margin).is_none()
+}
+
+/// What a predicted point is checked against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layer {
+    /// Cells within the guard's margin of a wall.
+    Margin,
+    /// The wall cells themselves.
+    Wall,
+}
+
+/// How long the manoeuvre of [`escape_is_clear`] flies before its first point in `layer`, s;
+/// `None` if it never meets one.
+pub fn first_contact_s(
+    map: &LocalMap<'_>,
+    state: TurnState,
+    command: YawRate,
+    side: Side,
+    g: &GuardSettings,
+    layer: Layer,
+) -> Option<f64> {
+    let blocked = |p: Vec2| match layer {
+        Layer::Margin => map.is_near_point(p),
+        Layer::Wall => map.is_hit(crate::map::cell_of(p)),
+    };
     let rate = g.cap.usable_yaw_rate_rps;
     let hold_steps = libm::ceil(g.hold_s / g.sample_s) as usize;
     // Settle into the turn for five lag time constants (predicted step by step: the rate is then
@@ -77,16 +103,18 @@ pub fn escape_is_clear(
     let settle_steps = libm::ceil(5.0 * g.cap.yaw_lag_s / g.sample_s) as usize;
     let escape = YawRate::from_rps(side.sign() * rate);
     let mut s = state;
+    let mut t = 0.0;
     for k in 0..hold_steps + settle_steps {
         let cmd = if k < hold_steps { command } else { escape };
         s = s.advanced(cmd, g.sample_s, &g.cap);
-        if map.is_near_point(s.position) {
-            return false;
+        t += g.sample_s;
+        if blocked(s.position) {
+            return Some(t);
         }
     }
     let r = escape.rps();
     if libm::fabs(r) < 1e-6 {
-        return true;
+        return None;
     }
     // The circle the turn settles on: centre a radius V/r to the turn's side.
     let radius = g.cap.speed_mps / r; // signed: positive = centre to the right
@@ -105,11 +133,12 @@ pub fn escape_is_clear(
             offset.east * cd + offset.north * sd,
             -offset.east * sd + offset.north * cd,
         );
-        if map.is_near_point(centre + offset) {
-            return false;
+        t += g.sample_s;
+        if blocked(centre + offset) {
+            return Some(t);
         }
     }
-    true
+    None
 }
 
 #[cfg(test)]
@@ -146,7 +175,7 @@ mod tests {
         let mut map = LocalMap::new(&mut slots, 1.5);
         // A wall 8 m east, running north: the right circle (6.25 m radius, reaching 12.5 m
         // east) meets it, the left one does not.
-        map.mark_segment(Vec2::new(8.0, -20.0), Vec2::new(8.0, 40.0));
+        map.mark_segment(Vec2::new(8.0, -20.0), Vec2::new(8.0, 40.0), |_| ());
         let g = settings();
         assert!(!escape_is_clear(
             &map,
@@ -165,7 +194,7 @@ mod tests {
         // Held straight for 3 s first, the left circle still clears a wall 30 m ahead?
         let mut slots2 = vec![Chunk::EMPTY; 256];
         let mut ahead = LocalMap::new(&mut slots2, 1.5);
-        ahead.mark_segment(Vec2::new(-30.0, 30.0), Vec2::new(30.0, 30.0));
+        ahead.mark_segment(Vec2::new(-30.0, 30.0), Vec2::new(30.0, 30.0), |_| ());
         let hold = GuardSettings { hold_s: 3.0, ..g };
         assert!(!escape_is_clear(
             &ahead,
@@ -193,11 +222,29 @@ mod tests {
         let mut slots = vec![Chunk::EMPTY; 256];
         let mut on = LocalMap::new(&mut slots, 0.5);
         on.mark(crate::map::cell_of(Vec2::new(-12.5, 0.0)));
-        assert!(!escape_is_clear(&on, north(), YawRate::ZERO, Side::Left, &g));
-        assert!(escape_is_clear(&on, north(), YawRate::ZERO, Side::Right, &g));
+        assert!(!escape_is_clear(
+            &on,
+            north(),
+            YawRate::ZERO,
+            Side::Left,
+            &g
+        ));
+        assert!(escape_is_clear(
+            &on,
+            north(),
+            YawRate::ZERO,
+            Side::Right,
+            &g
+        ));
         let mut slots2 = vec![Chunk::EMPTY; 256];
         let mut off = LocalMap::new(&mut slots2, 0.5);
         off.mark(crate::map::cell_of(Vec2::new(-15.0, 0.0)));
-        assert!(escape_is_clear(&off, north(), YawRate::ZERO, Side::Left, &g));
+        assert!(escape_is_clear(
+            &off,
+            north(),
+            YawRate::ZERO,
+            Side::Left,
+            &g
+        ));
     }
 }

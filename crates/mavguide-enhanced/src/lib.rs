@@ -49,7 +49,7 @@ pub use plan::{Open, Path, PlanCell, Planner};
 #[cfg(feature = "alloc")]
 pub use storage::Storage;
 
-use guard::{escape_is_clear, GuardSettings, Side};
+use guard::{escape_is_clear, GuardSettings, Layer, Side};
 use mavguide_core::{
     ray_direction, Guidance, GuidanceInput, GuidanceOutput, Heading, ScanGeometry, Sensing,
     SensorKind, StateChange, StateLabel, TurnCapability, TurnState, Vec2, YawRate,
@@ -106,6 +106,18 @@ pub struct EnhancedParams {
     pub link_gap_m: f64,
     /// Seconds between the guard's predicted points.
     pub guard_sample_s: f64,
+    /// The guard prefers commands after which an escape is still open this long (and so
+    /// avoids trouble early and gently), s; it takes one that leaves it open one sample long
+    /// before it gives up and escapes.
+    pub guard_hold_s: f64,
+    /// Once the guard avoids, it keeps avoiding at least this long, s.
+    pub guard_dwell_s: f64,
+    /// The lookahead is at least this many times the distance flown in one yaw-rate lag (a
+    /// slow aircraft must look further to follow a path without swinging about it).
+    pub lookahead_lags: f64,
+    /// The follower's command is smoothed by a first-order filter of this many yaw-rate lags,
+    /// so that it does not feed the aircraft's own lightly damped turn dynamics.
+    pub smoothing_lags: f64,
 }
 
 impl Default for EnhancedParams {
@@ -115,7 +127,7 @@ impl Default for EnhancedParams {
             escape_rate_fraction: 1.0,
             guard_margin_m: 1.25,
             wall_clearance_m: 1.5,
-            plan_clearance_m: 2.0,
+            plan_clearance_m: 3.0,
             near_wall_factor: 3.0,
             no_escape_factor: 5.0,
             lookahead_m: 8.0,
@@ -123,13 +135,17 @@ impl Default for EnhancedParams {
             replan_min_interval_s: 0.1,
             link_gap_m: 3.0,
             guard_sample_s: 0.04,
+            guard_hold_s: 0.6,
+            guard_dwell_s: 0.3,
+            lookahead_lags: 10.0,
+            smoothing_lags: 2.0,
         }
     }
 }
 
 impl EnhancedParams {
     /// The names of the parameters, as the scenario's `[guidance]` table spells them.
-    pub const NAMES: [&'static str; 12] = [
+    pub const NAMES: [&'static str; 16] = [
         "turn_rate_fraction",
         "escape_rate_fraction",
         "guard_margin_m",
@@ -142,6 +158,10 @@ impl EnhancedParams {
         "replan_min_interval_s",
         "link_gap_m",
         "guard_sample_s",
+        "guard_hold_s",
+        "guard_dwell_s",
+        "lookahead_lags",
+        "smoothing_lags",
     ];
 
     /// A mutable reference to the parameter called `name`, or `None` for an unknown name.
@@ -159,6 +179,10 @@ impl EnhancedParams {
             "replan_min_interval_s" => &mut self.replan_min_interval_s,
             "link_gap_m" => &mut self.link_gap_m,
             "guard_sample_s" => &mut self.guard_sample_s,
+            "guard_hold_s" => &mut self.guard_hold_s,
+            "guard_dwell_s" => &mut self.guard_dwell_s,
+            "lookahead_lags" => &mut self.lookahead_lags,
+            "smoothing_lags" => &mut self.smoothing_lags,
             _ => return None,
         })
     }
@@ -220,6 +244,26 @@ impl EnhancedParams {
             "guard_sample_s",
             "in (0, 0.2] s",
         )?;
+        bad(
+            p.guard_hold_s.is_finite() && (0.0..=5.0).contains(&p.guard_hold_s),
+            "guard_hold_s",
+            "in [0, 5] s",
+        )?;
+        bad(
+            p.guard_dwell_s.is_finite() && (0.0..=5.0).contains(&p.guard_dwell_s),
+            "guard_dwell_s",
+            "in [0, 5] s",
+        )?;
+        bad(
+            p.lookahead_lags.is_finite() && p.lookahead_lags >= 0.0,
+            "lookahead_lags",
+            ">= 0",
+        )?;
+        bad(
+            p.smoothing_lags.is_finite() && p.smoothing_lags >= 0.0,
+            "smoothing_lags",
+            ">= 0",
+        )?;
         Ok(())
     }
 }
@@ -274,6 +318,11 @@ pub struct Enhanced<'a> {
     planned_target: Vec2,
     committed: Option<Committed>,
     state: Option<StateLabel>,
+    plans: u32,
+    /// The follower's smoothed command and when it was last updated.
+    smoothed: (YawRate, f64),
+    /// When the guard last began to avoid, s.
+    avoid_since_s: f64,
     /// (sin, cos) of each scan ray's offset, for `geometry`.
     offsets: [(f64, f64); ScanGeometry::MAX_RAYS as usize],
     geometry: Option<ScanGeometry>,
@@ -317,6 +366,9 @@ impl<'a> Enhanced<'a> {
             planned_target: Vec2::new(f64::NAN, f64::NAN),
             committed: None,
             state: None,
+            plans: 0,
+            smoothed: (YawRate::ZERO, f64::NAN),
+            avoid_since_s: f64::NEG_INFINITY,
             offsets: [(0.0, 1.0); ScanGeometry::MAX_RAYS as usize],
             geometry: None,
         })
@@ -376,11 +428,16 @@ impl<'a> Enhanced<'a> {
                 continue;
             }
             let p = position + ray_direction(hsc, self.offsets[i]) * r;
-            let fresh = self.map.mark(map::cell_of(p));
-            new += usize::from(fresh);
+            let cell = map::cell_of(p);
+            let fresh = self.map.mark(cell);
+            if fresh {
+                self.planner.note_wall(cell);
+                new += 1;
+            }
             if let Some((q, q_fresh)) = prev {
                 if (fresh || q_fresh) && p.distance(q) <= self.params.link_gap_m {
-                    new += self.map.mark_segment(q, p);
+                    let planner = &mut self.planner;
+                    new += self.map.mark_segment(q, p, |c| planner.note_wall(c));
                 }
             }
             prev = Some((p, fresh));
@@ -388,7 +445,7 @@ impl<'a> Enhanced<'a> {
         new
     }
 
-    /// True when the path ahead runs within the guard's margin of a remembered wall.
+    /// True when the path ahead runs across a remembered wall (within a cell of one).
     fn path_blocked(&self, position: Vec2) -> bool {
         let pts = self.path.points();
         let mut left = 60.0;
@@ -400,7 +457,12 @@ impl<'a> Enhanced<'a> {
             let n = libm::ceil(d / 0.5) as usize;
             for j in 1..=n {
                 let p = here + (next - here) * (j as f64 / n as f64);
-                if self.map.is_near_point(p) {
+                let c = map::cell_of(p);
+                let around = [(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)];
+                if around
+                    .iter()
+                    .any(|d| self.map.is_hit((c.0 + d.0, c.1 + d.1)))
+                {
                     return true;
                 }
             }
@@ -411,33 +473,75 @@ impl<'a> Enhanced<'a> {
         false
     }
 
-    fn replan(&mut self, input: &GuidanceInput<'_>) {
+    /// How many times the path has been planned.
+    pub fn plans_made(&self) -> u32 {
+        self.plans
+    }
+
+    fn replan(&mut self, input: &GuidanceInput<'_>, recentre: bool, keep_if_good: bool) {
+        self.plans += 1;
         let costs = self.costs();
-        if let Some(path) = self.planner.plan(
+        let new = self.planner.plan(
             &self.map,
             input.position,
             input.heading,
             input.target,
             &costs,
-        ) {
-            self.path = path;
+            recentre,
+        );
+        if let Some(path) = new {
+            // Keep the path being flown unless the new one is clearly better: re-planned paths
+            // differ by a cell here and there, and following each would wiggle.
+            let old = keep_if_good
+                .then(|| self.remaining_cost(input.position, input.target, &costs))
+                .flatten();
+            match old {
+                Some(old) if path.cost_m >= old * 0.97 - 2.0 => {}
+                _ => {
+                    self.path = path;
+                    self.progress = follow::Progress::default();
+                }
+            }
         } else {
             // Nothing known leads there: head straight for it and let the guard keep it safe.
             self.path = Path::EMPTY;
+            self.progress = follow::Progress::default();
         }
-        self.progress = follow::Progress::default();
         self.last_plan_s = input.t_s;
         self.planned_target = input.target;
     }
 
-    /// True when the aircraft is more than `off_m` from the path, or within `end_m` of the end
-    /// of a path that stops at the planning window's edge.
-    fn path_stale(&self, position: Vec2, off_m: f64, end_m: f64) -> bool {
+    /// The planner's cost of the rest of the path being flown, from `position`; `None` without
+    /// a path, or if it is no longer passable.
+    fn remaining_cost(&self, position: Vec2, target: Vec2, costs: &plan::Costs) -> Option<f64> {
         let pts = self.path.points();
         if pts.len() < 2 {
-            return true;
+            return None;
         }
-        if !self.path.reaches_target && pts[pts.len() - 1].distance(position) < end_m {
+        let k = self.progress.segment.min(pts.len() - 2);
+        let mut rest = [Vec2::new(0.0, 0.0); plan::MAX_WAYPOINTS + 1];
+        rest[0] = position;
+        let tail = &pts[k + 1..];
+        rest[1..=tail.len()].copy_from_slice(tail);
+        self.planner.polyline_cost(
+            &rest[..=tail.len()],
+            target,
+            self.path.reaches_target,
+            costs,
+        )
+    }
+
+    /// True when the path stops at the planning window's edge within `end_m` of the aircraft
+    /// (the window must move on).
+    fn near_window_edge(&self, position: Vec2, end_m: f64) -> bool {
+        let pts = self.path.points();
+        !self.path.reaches_target && pts.last().is_some_and(|e| e.distance(position) < end_m)
+    }
+
+    /// True when there is no path or the aircraft is more than `off_m` from it.
+    fn path_stale(&self, position: Vec2, off_m: f64) -> bool {
+        let pts = self.path.points();
+        if pts.len() < 2 {
             return true;
         }
         let k = self.progress.segment.min(pts.len() - 2);
@@ -445,16 +549,34 @@ impl<'a> Enhanced<'a> {
         d > off_m
     }
 
+    /// The follower's command through its smoothing filter.
+    fn smooth(&mut self, raw: YawRate, t_s: f64) -> YawRate {
+        let (last, at) = self.smoothed;
+        let tau = self.params.smoothing_lags * self.cap.yaw_lag_s;
+        let dt = t_s - at;
+        let out = if !(dt.is_finite() && dt > 0.0) || tau <= 0.0 {
+            raw
+        } else {
+            let a = dt / (tau + dt);
+            YawRate::from_rps(last.rps() + a * (raw.rps() - last.rps()))
+        };
+        self.smoothed = (out, t_s);
+        out
+    }
+
+    /// The pure-pursuit lookahead: the parameter, or more for a slow aircraft.
+    fn lookahead_m(&self) -> f64 {
+        self.params
+            .lookahead_m
+            .max(self.params.lookahead_lags * self.cap.speed_mps * self.cap.yaw_lag_s)
+    }
+
     /// The command the path asks for, and the heading it steers toward.
     fn follow(&mut self, input: &GuidanceInput<'_>) -> (YawRate, Heading) {
+        let lookahead = self.lookahead_m();
         let aim = if self.path.points().len() >= 2 {
-            follow::lookahead_point(
-                &self.path,
-                &mut self.progress,
-                input.position,
-                self.params.lookahead_m,
-            )
-            .unwrap_or(input.target)
+            follow::lookahead_point(&self.path, &mut self.progress, input.position, lookahead)
+                .unwrap_or(input.target)
         } else {
             input.target
         };
@@ -468,14 +590,13 @@ impl<'a> Enhanced<'a> {
         (cmd, Heading::bearing(input.position, aim))
     }
 
-    /// The guard: the desired command if an escape stays open after it, else the nearest
-    /// command that keeps one, else the escape in force.
+    /// The guard: the desired command if an escape stays open after holding it a while, else
+    /// the command nearest it that keeps one open after a while; failing that, the nearest that
+    /// keeps one open after a step; failing that, the escape in force. Once escaping, the
+    /// aircraft goes back to commands only when one keeps an escape open after a while, so that
+    /// it does not swing between escapes.
     fn guard(&mut self, input: &GuidanceInput<'_>, desired: YawRate) -> (YawRate, StateLabel) {
-        let settings = GuardSettings {
-            cap: self.escape,
-            sample_s: self.params.guard_sample_s,
-            hold_s: self.params.guard_sample_s,
-        };
+        let step = self.params.guard_sample_s;
         let now = TurnState {
             position: input.position,
             heading: input.heading,
@@ -483,31 +604,116 @@ impl<'a> Enhanced<'a> {
         };
         let preferred = self.committed.map_or(Side::of(desired.rps()), |c| c.side);
         let w = self.escape.usable_yaw_rate_rps;
-        let mut candidates = [desired.rps(), w, -w, 0.5 * w, -0.5 * w, 0.0];
-        // After the desired one, the others by closeness to it.
+        let f = self.cap.usable_yaw_rate_rps;
+        // The desired command first, then the others of a ladder of rates: those turning the
+        // same way (or not at all) before those turning the other way, each by closeness.
+        let d = desired.rps();
+        let mut candidates = [d, f, -f, 0.5 * f, -0.5 * f, 0.25 * f, -0.25 * f, 0.0, w, -w];
+        let key = |c: f64| {
+            let reverses = c * d < 0.0;
+            (u8::from(reverses), libm::fabs(c - d))
+        };
         candidates[1..].sort_unstable_by(|a, b| {
-            libm::fabs(a - desired.rps())
-                .partial_cmp(&libm::fabs(b - desired.rps()))
+            key(*a)
+                .partial_cmp(&key(*b))
                 .unwrap_or(core::cmp::Ordering::Equal)
         });
-        for (k, &c) in candidates.iter().enumerate() {
-            let cmd = YawRate::from_rps(c);
-            for side in [preferred, preferred.other()] {
-                if escape_is_clear(&self.map, now, cmd, side, &settings) {
-                    self.committed = Some(Committed {
-                        command: cmd,
-                        until_s: input.t_s + settings.hold_s,
-                        side,
-                    });
-                    return (cmd, if k == 0 { FOLLOW } else { AVOID });
+        let escaping = self.state == Some(ESCAPE);
+        let avoiding = self.state == Some(AVOID);
+        let long = self.params.guard_hold_s;
+        // Hysteresis: back from avoiding only with a third more hold; the command avoiding is
+        // kept while it is clear.
+        let desired_hold = if avoiding { long * 4.0 / 3.0 } else { long };
+        let settings = |hold_s: f64| GuardSettings {
+            cap: self.escape,
+            sample_s: step,
+            hold_s,
+        };
+        let clear = |cmd: YawRate, hold_s: f64| {
+            [preferred, preferred.other()]
+                .into_iter()
+                .find(|&side| escape_is_clear(&self.map, now, cmd, side, &settings(hold_s)))
+        };
+        let mut choice: Option<(YawRate, f64, Side, StateLabel)> = None;
+        // Once avoiding, avoid for a while: back and forth at the edge of what is clear would
+        // swing the aircraft about.
+        let dwelling = avoiding && input.t_s - self.avoid_since_s < self.params.guard_dwell_s;
+        if let Some(side) = (!dwelling).then(|| clear(desired, desired_hold)).flatten() {
+            choice = Some((desired, desired_hold, side, FOLLOW));
+        } else if let (true, Some(c)) = (avoiding, self.committed) {
+            if let Some(side) = clear(c.command, long) {
+                choice = Some((c.command, long, side, AVOID));
+            }
+        }
+        if choice.is_none() {
+            let holds: &[f64] = if escaping { &[long] } else { &[long, step] };
+            'search: for &hold in holds {
+                for (k, &c) in candidates.iter().enumerate() {
+                    let cmd = YawRate::from_rps(c);
+                    let Some(side) = clear(cmd, hold) else {
+                        continue;
+                    };
+                    if k == 0 {
+                        choice = Some((cmd, hold, side, FOLLOW));
+                        break 'search;
+                    }
+                    // Of the rates between the desired one (not clear) and this one (clear),
+                    // the one nearest the desired that is still clear, by bisection: avoiding
+                    // then bends the path no more than it must.
+                    let (mut bad, mut good, mut good_side) = (d, c, side);
+                    for _ in 0..4 {
+                        let mid = 0.5 * (bad + good);
+                        match clear(YawRate::from_rps(mid), hold) {
+                            Some(s) => {
+                                good = mid;
+                                good_side = s;
+                            }
+                            None => bad = mid,
+                        }
+                    }
+                    choice = Some((YawRate::from_rps(good), hold, good_side, AVOID));
+                    break 'search;
                 }
             }
         }
-        // No command keeps an escape: fly the one found last (its hold, then its turn).
-        let c = self.committed.unwrap_or(Committed {
-            command: YawRate::from_rps(preferred.sign() * w),
-            until_s: input.t_s,
-            side: preferred,
+        if let Some((cmd, hold, side, state)) = choice {
+            if state == AVOID && !avoiding {
+                self.avoid_since_s = input.t_s;
+            }
+            self.committed = Some(Committed {
+                command: cmd,
+                until_s: input.t_s + hold,
+                side,
+            });
+            return (cmd, state);
+        }
+        // No command keeps an escape: fly the one found last (its hold, then its turn), or,
+        // with none found yet (a start next to a wall), the turn that stays clear of the walls
+        // themselves the longest.
+        let settings = GuardSettings {
+            cap: self.escape,
+            sample_s: step,
+            hold_s: step,
+        };
+        let c = self.committed.unwrap_or_else(|| {
+            let reach = |side: Side| {
+                let cmd = YawRate::from_rps(side.sign() * w);
+                let wall =
+                    guard::first_contact_s(&self.map, now, cmd, side, &settings, Layer::Wall);
+                let margin =
+                    guard::first_contact_s(&self.map, now, cmd, side, &settings, Layer::Margin);
+                (
+                    wall.unwrap_or(f64::INFINITY),
+                    margin.unwrap_or(f64::INFINITY),
+                )
+            };
+            let (a, b) = (reach(preferred), reach(preferred.other()));
+            let side = if b > a { preferred.other() } else { preferred };
+            Committed {
+                command: YawRate::from_rps(side.sign() * w),
+                until_s: input.t_s,
+                side,
+            }
         });
         self.committed = Some(c);
         let cmd = if input.t_s < c.until_s {
@@ -539,14 +745,17 @@ impl Guidance for Enhanced<'_> {
         let target_moved = input.target.distance(self.planned_target).is_nan()
             || input.target.distance(self.planned_target) >= 2.0;
         let may = since >= self.params.replan_min_interval_s;
-        let due = since >= self.params.replan_period_s
-            || target_moved
-            || (may && self.path_stale(input.position, 3.0, 40.0))
-            || (may && new_walls > 0 && self.path_blocked(input.position));
-        if due {
-            self.replan(input);
+        let edge = may && self.near_window_edge(input.position, 40.0);
+        let stale = may && self.path_stale(input.position, 3.0);
+        let blocked = may && new_walls > 0 && self.path_blocked(input.position);
+        let periodic = since >= self.params.replan_period_s;
+        if periodic || target_moved || edge || stale || blocked {
+            // Only a periodic look for something better may keep the path flown.
+            let keep = !(target_moved || edge || stale || blocked);
+            self.replan(input, edge, keep);
         }
-        let (desired, heading_cmd) = self.follow(input);
+        let (raw, heading_cmd) = self.follow(input);
+        let desired = self.smooth(raw, input.t_s);
         let (cmd, state) = self.guard(input, desired);
         let state_change = (self.state != Some(state)).then_some(StateChange {
             from: self.state,
@@ -561,5 +770,71 @@ impl Guidance for Enhanced<'_> {
             heading_cmd: Some(heading_cmd),
             memory_full: self.map.is_full(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mavguide_core::{Angle, Scan};
+
+    /// Flies the kinematic point model down an empty corridor's centre for `steps` steps,
+    /// feeding the guidance a hand-made scan of two parallel walls; returns the guidance.
+    fn corridor_flight(storage: &mut Storage, half_width: f64, steps: usize) -> Enhanced<'_> {
+        let cap = TurnCapability {
+            speed_mps: 10.0,
+            usable_yaw_rate_rps: 2.0,
+            yaw_lag_s: 0.04,
+        };
+        let mut g = Enhanced::new(EnhancedParams::default(), cap, storage.workspace()).unwrap();
+        let geometry = ScanGeometry {
+            fov: Angle::from_degrees(240.0),
+            rays: 49,
+            range_m: 30.0,
+        };
+        let mut state = TurnState {
+            position: Vec2::new(0.0, 0.0),
+            heading: Heading::NORTH,
+            yaw_rate: YawRate::ZERO,
+        };
+        let mut ranges = [f64::INFINITY; 49];
+        for k in 0..steps {
+            // Two walls at east = +-half_width, running north.
+            for (i, r) in ranges.iter_mut().enumerate() {
+                let b = state.heading.radians() + geometry.offset(i).radians();
+                let (se, _) = (libm::sin(b), libm::cos(b));
+                *r = f64::INFINITY;
+                for wall in [half_width, -half_width] {
+                    let dx = wall - state.position.east;
+                    if se * dx > 0.0 {
+                        let t = dx / se;
+                        if t < geometry.range_m {
+                            *r = r.min(t);
+                        }
+                    }
+                }
+            }
+            let out = g.step(&GuidanceInput {
+                t_s: k as f64 * 0.01,
+                position: state.position,
+                heading: state.heading,
+                yaw_rate: state.yaw_rate,
+                target: Vec2::new(0.0, 2000.0),
+                sensing: Sensing::Scan(Scan {
+                    geometry,
+                    ranges_m: &ranges,
+                }),
+            });
+            state = state.advanced(out.yaw_rate_cmd, 0.01, &cap);
+        }
+        g
+    }
+
+    #[test]
+    fn a_wide_corridor_is_flown_without_replanning_at_every_new_wall() {
+        let mut storage = Storage::new(4096, 128);
+        let g = corridor_flight(&mut storage, 15.0, 1000);
+        // 10 s of flight, walls new at every step: the periodic plans and a few more.
+        assert!(g.plans_made() <= 12, "{} plans", g.plans_made());
     }
 }

@@ -234,8 +234,9 @@ impl<'a> LocalMap<'a> {
         }
     }
 
-    /// Marks the cells along the segment `a`-`b` (sampled every quarter cell).
-    pub fn mark_segment(&mut self, a: Vec2, b: Vec2) -> usize {
+    /// Marks the cells along the segment `a`-`b` (sampled every quarter cell), calling
+    /// `fresh` with each cell newly marked; returns how many were.
+    pub fn mark_segment(&mut self, a: Vec2, b: Vec2, mut fresh: impl FnMut(CellIx)) -> usize {
         let len = a.distance(b);
         let n = libm::ceil(len / (CELL_M / 4.0)).max(1.0) as usize;
         let mut new = 0;
@@ -244,7 +245,10 @@ impl<'a> LocalMap<'a> {
             let p = a + (b - a) * (k as f64 / n as f64);
             let c = cell_of(p);
             if prev != Some(c) {
-                new += usize::from(self.mark(c));
+                if self.mark(c) {
+                    fresh(c);
+                    new += 1;
+                }
                 prev = Some(c);
             }
         }

@@ -26,27 +26,29 @@ pub const MAX_WAYPOINTS: usize = 48;
 /// One cell of the planning window.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlanCell {
-    /// Distance to the nearest remembered wall, metres (an 8-neighbour chamfer distance).
+    /// Distance to the nearest remembered wall, metres (the 8-neighbour grid distance), capped
+    /// at the largest distance the costs look at.
     dist: f32,
-    /// Best cost so far from the aircraft.
+    /// Best cost so far from the aircraft, valid when `search` is the current search's number.
     g: f32,
+    /// The search that last reached the cell.
+    search: u32,
     /// Neighbour index (0..8) the best path came from, or `NONE`.
     parent: u8,
-    /// `OPEN`, `CLOSED` or unvisited.
-    state: u8,
+    /// Taken from the queue in the current search.
+    closed: bool,
 }
 
 const NONE: u8 = u8::MAX;
-const UNSEEN: u8 = 0;
-const CLOSED: u8 = 2;
 
 impl PlanCell {
     /// A cleared cell: what the caller fills its storage with.
     pub const EMPTY: PlanCell = PlanCell {
         dist: f32::INFINITY,
         g: f32::INFINITY,
+        search: 0,
         parent: NONE,
-        state: UNSEEN,
+        closed: false,
     };
 }
 
@@ -146,10 +148,19 @@ impl Mask {
 }
 
 /// The planner's working memory, owned by the caller.
+///
+/// The window stays put while the aircraft flies its middle half, its wall distances kept up
+/// to date as walls are remembered ([`Planner::note_wall`]: a local update around the new
+/// wall cell), and is moved (all distances computed again) when the aircraft leaves it.
 pub struct Planner<'a> {
     cells: &'a mut [PlanCell],
     heap: &'a mut [Open],
     side: i32,
+    window: Option<Window>,
+    /// Distances are capped here, metres.
+    cap_m: f32,
+    /// The current search's number.
+    search: u32,
 }
 
 /// A planning window: its south-west cell (in planning cells) and side.
@@ -199,7 +210,108 @@ impl<'a> Planner<'a> {
             cells,
             heap,
             side: side as i32,
+            window: None,
+            cap_m: 0.0,
+            search: 0,
         }
+    }
+
+    /// The largest wall distance the costs look at, metres.
+    fn cap_for(costs: &Costs) -> f32 {
+        let need = (costs.escape_radius_m + costs.escape_clearance_m)
+            .max(costs.clearance_m)
+            .max(costs.wall_m);
+        (need + 2.0 * PLAN_CELL_M) as f32
+    }
+
+    /// A new wall cell of the map (its half-metre cell): lowers the wall distances around it.
+    pub fn note_wall(&mut self, cell: crate::map::CellIx) {
+        let Some(w) = self.window else { return };
+        let ratio = (PLAN_CELL_M / CELL_M) as i32;
+        let pc = (cell.0.div_euclid(ratio), cell.1.div_euclid(ratio));
+        let Some(i) = w.index(pc) else { return };
+        if self.cells[i].dist == 0.0 {
+            return;
+        }
+        self.cells[i].dist = 0.0;
+        // Label-correcting spread out to the cap, with the queue's storage as a ring.
+        let cap = self.heap.len();
+        let (mut head, mut tail) = (0usize, 0usize);
+        self.heap[tail % cap].cell = i as u32;
+        tail += 1;
+        while head < tail {
+            let ci = self.heap[head % cap].cell as usize;
+            head += 1;
+            let c = w.cell(ci);
+            let d = self.cells[ci].dist;
+            for (k, (dx, dy)) in NEIGHBOURS.iter().enumerate() {
+                let Some(j) = w.index((c.0 + dx, c.1 + dy)) else {
+                    continue;
+                };
+                let step = if k < 4 {
+                    1.0
+                } else {
+                    core::f32::consts::SQRT_2
+                } * PLAN_CELL_M as f32;
+                let nd = d + step;
+                if nd < self.cells[j].dist && nd <= self.cap_m {
+                    self.cells[j].dist = nd;
+                    if tail - head >= cap {
+                        // Out of room: distances may stay too large here until the window moves.
+                        continue;
+                    }
+                    self.heap[tail % cap].cell = j as u32;
+                    tail += 1;
+                }
+            }
+        }
+    }
+
+    /// The planner's cost of flying the polyline `points` and then (if `to_target`) straight to
+    /// `target`, in the current window's terms; `None` if it crosses an impassable cell or
+    /// leaves the window. Paths are compared by it, so that a new plan replaces the one being
+    /// flown only when it is clearly better.
+    pub fn polyline_cost(
+        &self,
+        points: &[Vec2],
+        target: Vec2,
+        to_target: bool,
+        costs: &Costs,
+    ) -> Option<f64> {
+        let w = self.window?;
+        let r_cells = costs.escape_radius_m / PLAN_CELL_M;
+        let mut total = 0.0;
+        for seg in points.windows(2) {
+            let (a, b) = (seg[0], seg[1]);
+            let len = a.distance(b);
+            if len < 1e-9 {
+                continue;
+            }
+            let dir = (b - a) * (1.0 / len);
+            let lateral = (
+                libm::round(dir.north * r_cells) as i32,
+                libm::round(-dir.east * r_cells) as i32,
+            );
+            let n = libm::ceil(len / PLAN_CELL_M).max(1.0) as usize;
+            for k in 1..=n {
+                let p = a + (b - a) * (k as f64 / n as f64);
+                let c = plan_cell_of(p);
+                let i = w.index(c)?;
+                let f = Self::factor(self.cells[i].dist, costs)?;
+                let e = if self.escapable(&w, c, lateral, costs) {
+                    1.0
+                } else {
+                    costs.no_escape_factor
+                };
+                total += len / n as f64 * f * e;
+            }
+        }
+        if !to_target {
+            if let Some(last) = points.last() {
+                total += last.distance(target);
+            }
+        }
+        Some(total)
     }
 
     /// Plans from `position` (heading `heading`) to `target` through `map`.
@@ -210,19 +322,31 @@ impl<'a> Planner<'a> {
         heading: Heading,
         target: Vec2,
         costs: &Costs,
+        recentre: bool,
     ) -> Option<Path> {
         let start = plan_cell_of(position);
-        let window = Window {
-            origin: (start.0 - self.side / 2, start.1 - self.side / 2),
-            side: self.side,
-        };
-        self.distances(map, &window);
+        let cap = Self::cap_for(costs);
+        let centred = self.window.is_some_and(|w| {
+            let (cx, cy) = (w.origin.0 + w.side / 2, w.origin.1 + w.side / 2);
+            (start.0 - cx).abs() <= w.side / 4 && (start.1 - cy).abs() <= w.side / 4
+        });
+        if recentre || !centred || cap != self.cap_m {
+            let w = Window {
+                origin: (start.0 - self.side / 2, start.1 - self.side / 2),
+                side: self.side,
+            };
+            self.cap_m = cap;
+            self.distances(map, &w);
+            self.window = Some(w);
+        }
+        let window = self.window.expect("set above");
+        self.search = self.search.wrapping_add(1);
         // A target inside a turning circle can only be reached without the mask.
         let (goal, masked) =
             match self.search(&window, start, position, heading, target, costs, true) {
                 Some(g) => (g, true),
                 None => {
-                    self.reset_search(&window);
+                    self.search = self.search.wrapping_add(1);
                     let g = self.search(&window, start, position, heading, target, costs, false)?;
                     (g, false)
                 }
@@ -241,7 +365,7 @@ impl<'a> Planner<'a> {
     fn distances(&mut self, map: &LocalMap<'_>, w: &Window) {
         let n = (w.side * w.side) as usize;
         for c in self.cells[..n].iter_mut() {
-            *c = PlanCell::EMPTY;
+            c.dist = f32::INFINITY;
         }
         let ratio = (PLAN_CELL_M / CELL_M) as i32;
         let lo = (w.origin.0 * ratio, w.origin.1 * ratio);
@@ -299,13 +423,17 @@ impl<'a> Planner<'a> {
         }
     }
 
-    fn reset_search(&mut self, w: &Window) {
-        let n = (w.side * w.side) as usize;
-        for c in self.cells[..n].iter_mut() {
-            c.g = f32::INFINITY;
-            c.parent = NONE;
-            c.state = UNSEEN;
+    /// The cost so far of cell `i` in the current search.
+    fn g(&self, i: usize) -> f32 {
+        if self.cells[i].search == self.search {
+            self.cells[i].g
+        } else {
+            f32::INFINITY
         }
+    }
+
+    fn closed(&self, i: usize) -> bool {
+        self.cells[i].search == self.search && self.cells[i].closed
     }
 
     /// Cost per metre of a cell at `dist` from the nearest wall; `None` if impassable.
@@ -421,7 +549,11 @@ impl<'a> Planner<'a> {
             );
         }
         let mut len = 0;
+        let search = self.search;
         self.cells[s0].g = 0.0;
+        self.cells[s0].search = search;
+        self.cells[s0].closed = false;
+        self.cells[s0].parent = NONE;
         Self::push(
             self.heap,
             &mut len,
@@ -432,14 +564,14 @@ impl<'a> Planner<'a> {
         );
         while let Some(Open { f, cell }) = Self::pop(self.heap, &mut len) {
             let i = cell as usize;
-            if self.cells[i].state == CLOSED {
+            if self.closed(i) {
                 continue;
             }
-            let g = self.cells[i].g;
+            let g = self.g(i);
             if f > g + h(w.cell(i)) as f32 + 1e-3 {
                 continue; // a stale entry
             }
-            self.cells[i].state = CLOSED;
+            self.cells[i].closed = true;
             let c = w.cell(i);
             let is_goal = match goal_inside {
                 Some(gi) => gi == i,
@@ -451,7 +583,7 @@ impl<'a> Planner<'a> {
             for (k, (dx, dy)) in NEIGHBOURS.iter().enumerate() {
                 let nc = (c.0 + dx, c.1 + dy);
                 let Some(j) = w.index(nc) else { continue };
-                if self.cells[j].state == CLOSED {
+                if self.closed(j) {
                     continue;
                 }
                 let Some(fj) = Self::factor(self.cells[j].dist, costs) else {
@@ -475,9 +607,14 @@ impl<'a> Planner<'a> {
                     costs.no_escape_factor
                 };
                 let ng = g + (step * fj * escape) as f32;
-                if ng < self.cells[j].g {
-                    self.cells[j].g = ng;
-                    self.cells[j].parent = k as u8;
+                if ng < self.g(j) {
+                    let cj = &mut self.cells[j];
+                    if cj.search != search {
+                        cj.search = search;
+                        cj.closed = false;
+                    }
+                    cj.g = ng;
+                    cj.parent = k as u8;
                     let ok = Self::push(
                         self.heap,
                         &mut len,
@@ -602,7 +739,7 @@ impl<'a> Planner<'a> {
             path.push(point(best));
             anchor = best;
         }
-        let g = f64::from(self.cells[goal].g);
+        let g = f64::from(self.g(goal));
         path.cost_m = g + if reaches_target {
             0.0
         } else {
@@ -636,14 +773,21 @@ mod tests {
         let mut slots = vec![Chunk::EMPTY; 1024];
         let mut map = LocalMap::new(&mut slots, 1.0);
         // A wall 40 m north, from 30 m west to 10 m east.
-        map.mark_segment(Vec2::new(-30.0, 40.0), Vec2::new(10.0, 40.0));
+        map.mark_segment(Vec2::new(-30.0, 40.0), Vec2::new(10.0, 40.0), |_| ());
         let side = 128;
         let mut cells = vec![PlanCell::EMPTY; side * side];
         let mut heap = vec![Open::EMPTY; side * side];
         let mut planner = Planner::new(&mut cells, &mut heap, side);
         let target = Vec2::new(0.0, 55.0);
         let path = planner
-            .plan(&map, Vec2::new(0.0, 0.0), Heading::NORTH, target, &costs())
+            .plan(
+                &map,
+                Vec2::new(0.0, 0.0),
+                Heading::NORTH,
+                target,
+                &costs(),
+                false,
+            )
             .unwrap();
         assert!(path.reaches_target);
         let pts = path.points();
@@ -678,6 +822,7 @@ mod tests {
                 Heading::NORTH,
                 Vec2::new(0.5, -20.0),
                 &costs(),
+                false,
             )
             .unwrap();
         // The first leg leaves forward or sideways, never straight back.
@@ -695,7 +840,14 @@ mod tests {
         let mut planner = Planner::new(&mut cells, &mut heap, side);
         let target = Vec2::new(0.0, 500.0);
         let path = planner
-            .plan(&map, Vec2::new(0.0, 0.0), Heading::NORTH, target, &costs())
+            .plan(
+                &map,
+                Vec2::new(0.0, 0.0),
+                Heading::NORTH,
+                target,
+                &costs(),
+                false,
+            )
             .unwrap();
         assert!(!path.reaches_target);
         assert!((path.cost_m - 500.0).abs() < 2.0, "{}", path.cost_m);

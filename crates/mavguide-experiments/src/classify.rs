@@ -29,6 +29,8 @@ pub enum FailureClass {
     DeadEnd,
     /// Collided otherwise.
     Collision,
+    /// Not flown: no manoeuvre avoids the walls from the start, or no path leads to the target.
+    Infeasible,
 }
 
 impl FailureClass {
@@ -41,6 +43,7 @@ impl FailureClass {
             FailureClass::CollisionHeadingAway => "collision_heading_away",
             FailureClass::DeadEnd => "dead_end",
             FailureClass::Collision => "collision",
+            FailureClass::Infeasible => "infeasible",
         }
     }
 }
@@ -60,6 +63,7 @@ pub fn classify(
             FailureClass::CollisionHeadingAway
         }
         Outcome::Collided => FailureClass::Collision,
+        Outcome::Infeasible => FailureClass::Infeasible,
     }
 }
 

@@ -15,7 +15,7 @@ mod stats;
 pub use classify::{FailureClass, HEADING_AWAY_WINDOW_S, LOOP_MIN_INTERVAL_S};
 pub use plan::{perimeter, random_pairs, Plan, PlannedRun, Skipped};
 pub use refly::{first_and_failures, refly, RecordedRun, Reflown};
-pub use stats::{median, wilson_interval, Summary};
+pub use stats::{median, quantile, wilson_interval, Summary};
 
 use mavguide_core::Vec2;
 use mavguide_scenario::{Prepared, Scenario};
@@ -91,6 +91,14 @@ pub struct RunRecord {
     pub missed_corners: usize,
     /// Failure mode (section 5.2).
     pub class: FailureClass,
+    /// Length of the shortest path from the start to the target keeping the collision radius
+    /// from every wall, m (`mavguide-judge`); `None` when there is none.
+    pub optimal_length_m: Option<f64>,
+    /// Success weighted by path length (Anderson et al. 2018): `S l / max(p, l)` with `S` 1 if
+    /// reached, `l` the optimum, `p` the flown length; `None` for an infeasible run.
+    pub spl: Option<f64>,
+    /// Why the judge did not fly the run, if it did not.
+    pub infeasible: Option<String>,
     /// The path, every [`PATH_DECIMATION`] steps, with the end point.
     pub path: Vec<Vec2>,
 }
@@ -129,6 +137,7 @@ pub fn run_batch(
     let prepared = template
         .prepare()
         .map_err(|e| BatchError(format!("scenario: {e}")))?;
+    let judge = Judge::new(world, &prepared)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -137,7 +146,7 @@ pub fn run_batch(
         plan.runs
             .par_iter()
             .map(|planned| {
-                let r = fly_prepared(world, &prepared, planned).map(|(record, _)| record);
+                let r = judge_and_fly(world, &prepared, &judge, planned).map(|(record, _)| record);
                 on_done();
                 r
             })
@@ -156,11 +165,105 @@ pub fn fly_run(
     world: &World,
     template: &Scenario,
     planned: &PlannedRun,
-) -> Result<(RunRecord, mavguide_sim::FlightResult), BatchError> {
+) -> Result<(RunRecord, Option<mavguide_sim::FlightResult>), BatchError> {
     let prepared = template
         .prepare()
         .map_err(|e| BatchError(format!("scenario: {e}")))?;
-    fly_prepared(world, &prepared, planned)
+    let judge = Judge::new(world, &prepared)?;
+    judge_and_fly(world, &prepared, &judge, planned)
+}
+
+/// What the judge knows of a batch's map and aircraft (`mavguide-judge`): the shortest paths
+/// and how the aircraft turns.
+pub(crate) struct Judge<'w> {
+    paths: mavguide_judge::ShortestPaths<'w>,
+    turn: mavguide_core::TurnCapability,
+    collision_radius_m: f64,
+}
+
+impl<'w> Judge<'w> {
+    pub(crate) fn new(world: &'w World, prepared: &Prepared<'_>) -> Result<Self, BatchError> {
+        let turn = prepared
+            .judge_turn_capability()
+            .map_err(|e| BatchError(format!("scenario: {e}")))?;
+        let collision_radius_m = prepared.scenario().sim.collision_radius_m;
+        Ok(Judge {
+            paths: mavguide_judge::ShortestPaths::new(world, collision_radius_m),
+            turn,
+            collision_radius_m,
+        })
+    }
+
+    /// The optimum, and why the run cannot be flown if it cannot.
+    fn judge(&self, world: &World, planned: &PlannedRun) -> (Option<f64>, Option<String>) {
+        let j = mavguide_judge::judge_run(
+            &self.paths,
+            world,
+            planned.start.position,
+            planned.start.heading,
+            planned.target,
+            &self.turn,
+            self.collision_radius_m,
+        );
+        let optimal = j.optimal.as_ref().map(|p| p.length_m);
+        let why = if !j.feasible_start() {
+            Some("no manoeuvre of the aircraft avoids the walls from the start".to_owned())
+        } else if optimal.is_none() {
+            Some("no collision-free path leads from the start to the target".to_owned())
+        } else {
+            None
+        };
+        (optimal, why)
+    }
+}
+
+/// Judges a planned run and, if it can be flown, flies it: the record, and the flight (every
+/// step) unless the run was infeasible.
+pub(crate) fn judge_and_fly(
+    world: &World,
+    prepared: &Prepared<'_>,
+    judge: &Judge<'_>,
+    planned: &PlannedRun,
+) -> Result<(RunRecord, Option<mavguide_sim::FlightResult>), BatchError> {
+    let (optimal, infeasible) = judge.judge(world, planned);
+    if let Some(why) = infeasible {
+        return Ok((infeasible_record(planned, optimal, why), None));
+    }
+    let (mut record, flight) = fly_prepared(world, prepared, planned)?;
+    record.optimal_length_m = optimal;
+    record.spl = optimal.map(|l| {
+        let s = if record.outcome == Outcome::Reached {
+            1.0
+        } else {
+            0.0
+        };
+        s * l / record.path_length_m.max(l)
+    });
+    Ok((record, Some(flight)))
+}
+
+fn infeasible_record(planned: &PlannedRun, optimal: Option<f64>, why: String) -> RunRecord {
+    RunRecord {
+        index: planned.index,
+        start: planned.start,
+        target: planned.target,
+        outcome: Outcome::Infeasible,
+        time_s: 0.0,
+        path_length_m: 0.0,
+        min_clearance_m: f64::INFINITY,
+        min_target_distance_m: planned.start.position.distance(planned.target),
+        collision: None,
+        transitions: 0,
+        transitions_per_s: 0.0,
+        turn_reversals: 0,
+        turn_reversals_per_s: 0.0,
+        missed_corners: 0,
+        class: FailureClass::Infeasible,
+        optimal_length_m: optimal,
+        spl: None,
+        infeasible: Some(why),
+        path: vec![planned.start.position],
+    }
 }
 
 fn fly_prepared(
@@ -208,6 +311,9 @@ fn fly_prepared(
         turn_reversals_per_s: per_second(reversals, result.time_s),
         missed_corners,
         class,
+        optimal_length_m: None,
+        spl: None,
+        infeasible: None,
         path,
     };
     Ok((record, result))

@@ -2,7 +2,7 @@
 //! functions of map, scenario, start and target, so they come back bit for bit, and a run that
 //! does not is a sign of the wrong scenario or map, reported as such.
 
-use crate::{fly_prepared, BatchError, BatchResult, PlannedRun, RunRecord};
+use crate::{judge_and_fly, BatchError, BatchResult, Judge, PlannedRun, RunRecord};
 use mavguide_core::Vec2;
 use mavguide_scenario::Scenario;
 use mavguide_sim::{FlightResult, Outcome};
@@ -38,7 +38,7 @@ pub struct Reflown {
 pub fn first_and_failures(runs: &[RunRecord], max_failed: usize) -> Vec<usize> {
     let mut chosen: Vec<usize> = runs
         .iter()
-        .filter(|r| r.outcome != Outcome::Reached)
+        .filter(|r| !matches!(r.outcome, Outcome::Reached | Outcome::Infeasible))
         .map(|r| r.index)
         .take(max_failed)
         .collect();
@@ -61,6 +61,7 @@ pub fn refly(
     let prepared = template
         .prepare()
         .map_err(|e| BatchError(format!("scenario: {e}")))?;
+    let judge = Judge::new(world, &prepared)?;
     let mut runs = Vec::with_capacity(recorded.len());
     let mut flights = Vec::new();
     let mut failures = 0;
@@ -70,7 +71,7 @@ pub fn refly(
             start: row.start,
             target: row.target,
         };
-        let (record, flight) = fly_prepared(world, &prepared, &planned)?;
+        let (record, flight) = judge_and_fly(world, &prepared, &judge, &planned)?;
         let time = (record.time_s * 1e6).round() / 1e6;
         if record.outcome.name() != row.outcome || time != row.time_s {
             return Err(BatchError(format!(
@@ -83,9 +84,9 @@ pub fn refly(
                 time
             )));
         }
-        let failed = record.outcome != Outcome::Reached;
+        let failed = !matches!(record.outcome, Outcome::Reached | Outcome::Infeasible);
         failures += usize::from(failed);
-        if k == 0 || (failed && failures <= max_failed) {
+        if let Some(flight) = flight.filter(|_| k == 0 || (failed && failures <= max_failed)) {
             flights.push((record.index, flight));
         }
         runs.push(record);

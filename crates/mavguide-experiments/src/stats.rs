@@ -14,9 +14,13 @@ pub struct Summary {
     pub collided: usize,
     /// Timed out.
     pub timeout: usize,
+    /// Judged infeasible and not flown (counted in `runs`, not in the rates).
+    pub infeasible: usize,
+    /// Runs less infeasible ones: what the rates are over.
+    pub feasible: usize,
     /// Starts not flown (inside or too near a building).
     pub skipped: usize,
-    /// reached / runs.
+    /// reached / feasible.
     pub success_rate: f64,
     /// Wilson score 95 % interval of the success rate.
     pub success_ci95: (f64, f64),
@@ -40,6 +44,25 @@ pub struct Summary {
     pub mean_transitions_per_s: f64,
     /// Mean changes of commanded turn direction per second (chatter, for any guidance).
     pub mean_turn_reversals_per_s: f64,
+    /// Success weighted by path length (Anderson et al. 2018), the mean of each feasible run's
+    /// `S l / max(p, l)`; NaN with no feasible run.
+    pub spl: f64,
+    /// Median and 90th percentile of flown over optimal length among the runs that reached.
+    pub path_ratio_median: f64,
+    /// See `path_ratio_median`.
+    pub path_ratio_p90: f64,
+}
+
+/// The `q`-quantile (0 to 1) of `values` by linear interpolation between order statistics;
+/// NaN when empty.
+pub fn quantile(values: &mut [f64], q: f64) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    values.sort_by(f64::total_cmp);
+    let x = q.clamp(0.0, 1.0) * (values.len() - 1) as f64;
+    let (lo, hi) = (x.floor() as usize, x.ceil() as usize);
+    values[lo] + (values[hi] - values[lo]) * (x - lo as f64)
 }
 
 /// Wilson score interval for `k` successes in `n` trials at normal quantile `z` (1.96 for 95 %).
@@ -73,23 +96,47 @@ pub fn median(values: &mut [f64]) -> f64 {
 impl Summary {
     /// Summarises `batch`.
     pub fn of(batch: &BatchResult) -> Summary {
-        let runs = &batch.runs;
-        let count = |o: Outcome| runs.iter().filter(|r| r.outcome == o).count();
+        let all = &batch.runs;
+        let count = |o: Outcome| all.iter().filter(|r| r.outcome == o).count();
         let reached = count(Outcome::Reached);
+        let infeasible = count(Outcome::Infeasible);
+        // Everything below is over the runs flown.
+        let flown: Vec<&crate::RunRecord> = all
+            .iter()
+            .filter(|r| r.outcome != Outcome::Infeasible)
+            .collect();
+        let runs = &flown;
+        let feasible = runs.len();
         let fold_min = |it: &mut dyn Iterator<Item = f64>| it.fold(f64::INFINITY, f64::min);
         let mut misses: Vec<f64> = runs.iter().map(|r| r.min_target_distance_m).collect();
+        let spls: Vec<f64> = runs.iter().filter_map(|r| r.spl).collect();
+        let mut ratios: Vec<f64> = runs
+            .iter()
+            .filter(|r| r.outcome == Outcome::Reached)
+            .filter_map(|r| r.optimal_length_m.map(|l| r.path_length_m / l))
+            .filter(|x| x.is_finite())
+            .collect();
         Summary {
-            runs: runs.len(),
+            runs: all.len(),
             reached,
             collided: count(Outcome::Collided),
             timeout: count(Outcome::Timeout),
+            infeasible,
+            feasible,
             skipped: batch.skipped.len(),
-            success_rate: if runs.is_empty() {
+            success_rate: if feasible == 0 {
                 0.0
             } else {
-                reached as f64 / runs.len() as f64
+                reached as f64 / feasible as f64
             },
-            success_ci95: wilson_interval(reached, runs.len(), 1.959_963_984_540_054),
+            success_ci95: wilson_interval(reached, feasible, 1.959_963_984_540_054),
+            spl: if spls.is_empty() {
+                f64::NAN
+            } else {
+                spls.iter().sum::<f64>() / spls.len() as f64
+            },
+            path_ratio_median: quantile(&mut ratios, 0.5),
+            path_ratio_p90: quantile(&mut ratios, 0.9),
             min_clearance_m: fold_min(&mut runs.iter().map(|r| r.min_clearance_m)),
             min_clearance_reached_m: fold_min(
                 &mut runs

@@ -1,16 +1,62 @@
 //! `batch --out RUNS.csv` (one row per run) and `batch --json` (the summary).
 
 use crate::InputError;
-use mavguide_experiments::{BatchResult, Summary};
+use mavguide_experiments::{BatchResult, RunRecord, Summary};
 use serde::Serialize;
 use std::path::Path;
 
-/// The CSV header; `sweep_param,sweep_value` come first when the batch is a sweep.
-/// `start_heading_rad` (last) is the heading exactly, so that `plot`/`report` can re-fly a run
-/// bit for bit.
-/// `scenario` (after it) holds, on the first row of each batch, the scenario its runs were flown
-/// with, as one line of JSON.
-pub const RUNS_HEADER: &str = "index,start_east_m,start_north_m,start_heading_deg,target_east_m,target_north_m,outcome,class,time_s,path_length_m,min_clearance_m,min_target_distance_m,transitions,transitions_per_s,missed_corners,collision_east_m,collision_north_m,collision_obstacle,start_heading_rad,turn_reversals_per_s,scenario";
+/// Rust's shortest round-trip form of `x` (the bytes are the same whenever the value is).
+fn num(x: f64) -> String {
+    x.to_string()
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map(num).unwrap_or_default()
+}
+
+/// A column of the runs CSV: its name and how a run's cell is written.
+type Column = (&'static str, fn(&RunRecord) -> String);
+
+/// The runs CSV's columns, in order: the one definition of the file (the reader finds columns
+/// by name). `start_heading_rad` is the heading exactly, so that `plot`/`report` can re-fly a
+/// run bit for bit; `sweep_param,sweep_value` come first in a sweep's file, and `scenario`
+/// last: on the first row of each batch, the scenario its runs were flown with, as one line of
+/// JSON.
+pub const RUN_COLUMNS: &[Column] = &[
+    ("index", |r| r.index.to_string()),
+    ("start_east_m", |r| num(r.start.position.east)),
+    ("start_north_m", |r| num(r.start.position.north)),
+    ("start_heading_deg", |r| num(r.start.heading.degrees())),
+    ("target_east_m", |r| num(r.target.east)),
+    ("target_north_m", |r| num(r.target.north)),
+    ("outcome", |r| r.outcome.name().to_owned()),
+    ("class", |r| r.class.name().to_owned()),
+    ("time_s", |r| num((r.time_s * 1e6).round() / 1e6)),
+    ("path_length_m", |r| num(r.path_length_m)),
+    ("min_clearance_m", |r| num(r.min_clearance_m)),
+    ("min_target_distance_m", |r| num(r.min_target_distance_m)),
+    ("transitions", |r| r.transitions.to_string()),
+    ("transitions_per_s", |r| num(r.transitions_per_s)),
+    ("missed_corners", |r| r.missed_corners.to_string()),
+    ("collision_east_m", |r| {
+        opt(r.collision.map(|c| c.position.east))
+    }),
+    ("collision_north_m", |r| {
+        opt(r.collision.map(|c| c.position.north))
+    }),
+    ("collision_obstacle", |r| {
+        r.collision
+            .map(|c| c.obstacle.0.to_string())
+            .unwrap_or_default()
+    }),
+    ("start_heading_rad", |r| num(r.start.heading.radians())),
+    ("turn_reversals_per_s", |r| num(r.turn_reversals_per_s)),
+    ("optimal_length_m", |r| opt(r.optimal_length_m)),
+    ("spl", |r| opt(r.spl)),
+    ("infeasible_reason", |r| {
+        r.infeasible.clone().unwrap_or_default()
+    }),
+];
 
 /// One batch (or one point of a sweep) for the CSV writer.
 pub struct BatchRows<'a> {
@@ -37,7 +83,8 @@ pub fn write_runs_csv(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), Inpu
     if sweep {
         header.extend(["sweep_param", "sweep_value"]);
     }
-    header.extend(RUNS_HEADER.split(','));
+    header.extend(RUN_COLUMNS.iter().map(|(name, _)| *name));
+    header.push("scenario");
     w.write_record(&header).map_err(csv_err)?;
     for b in batches {
         let scenario = b.scenario.map(|f| f.to_json().to_string());
@@ -46,40 +93,11 @@ pub fn write_runs_csv(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), Inpu
             if let Some((p, v)) = b.sweep {
                 row.extend([p.to_owned(), v.to_owned()]);
             }
-            let (ce, cn, co) = match r.collision {
-                Some(c) => (
-                    c.position.east.to_string(),
-                    c.position.north.to_string(),
-                    c.obstacle.0.to_string(),
-                ),
-                None => Default::default(),
-            };
-            row.extend([
-                r.index.to_string(),
-                r.start.position.east.to_string(),
-                r.start.position.north.to_string(),
-                r.start.heading.degrees().to_string(),
-                r.target.east.to_string(),
-                r.target.north.to_string(),
-                r.outcome.name().to_owned(),
-                r.class.name().to_owned(),
-                ((r.time_s * 1e6).round() / 1e6).to_string(),
-                r.path_length_m.to_string(),
-                r.min_clearance_m.to_string(),
-                r.min_target_distance_m.to_string(),
-                r.transitions.to_string(),
-                r.transitions_per_s.to_string(),
-                r.missed_corners.to_string(),
-                ce,
-                cn,
-                co,
-                r.start.heading.radians().to_string(),
-                r.turn_reversals_per_s.to_string(),
-                match (&scenario, k) {
-                    (Some(text), 0) => text.clone(),
-                    _ => String::new(),
-                },
-            ]);
+            row.extend(RUN_COLUMNS.iter().map(|(_, cell)| cell(r)));
+            row.push(match (&scenario, k) {
+                (Some(text), 0) => text.clone(),
+                _ => String::new(),
+            });
             w.write_record(&row).map_err(csv_err)?;
         }
     }
@@ -97,14 +115,25 @@ pub struct BatchReport {
     pub collided: usize,
     /// Timed out.
     pub timeout: usize,
+    /// Judged infeasible, not flown (an extension: counted in `runs`, not in the rates).
+    pub infeasible: usize,
+    /// `runs` less `infeasible`: the runs the rates are over (an extension).
+    pub feasible: usize,
     /// Starts skipped (inside or too near a building).
     pub skipped: usize,
     /// Closest approach to any wall over all runs, m.
     pub min_clearance_m: Option<f64>,
     /// Median closest approach to the target, m.
     pub median_min_target_distance_m: Option<f64>,
-    /// reached / runs.
+    /// reached / feasible.
     pub success_rate: f64,
+    /// Success weighted by path length over the feasible runs (Anderson et al. 2018), or
+    /// `null` with none (an extension).
+    pub spl: Option<f64>,
+    /// Median of flown over optimal path length among the runs that reached (an extension).
+    pub path_ratio_median: Option<f64>,
+    /// 90th percentile of it (an extension).
+    pub path_ratio_p90: Option<f64>,
     /// Wilson 95 % interval of the success rate.
     pub success_ci95: [f64; 2],
     /// Closest approach to a wall among the runs that reached, m.
@@ -168,10 +197,15 @@ impl BatchReport {
             reached: s.reached,
             collided: s.collided,
             timeout: s.timeout,
+            infeasible: s.infeasible,
+            feasible: s.feasible,
             skipped: s.skipped,
             min_clearance_m: finite(s.min_clearance_m),
             median_min_target_distance_m: finite(s.median_min_target_distance_m),
             success_rate: s.success_rate,
+            spl: finite(s.spl),
+            path_ratio_median: finite(s.path_ratio_median),
+            path_ratio_p90: finite(s.path_ratio_p90),
             success_ci95: [s.success_ci95.0, s.success_ci95.1],
             min_clearance_reached_m: finite(s.min_clearance_reached_m),
             max_miss_reached_m: s.max_miss_reached_m,
@@ -184,7 +218,12 @@ impl BatchReport {
             failures: batch
                 .runs
                 .iter()
-                .filter(|r| r.outcome != mavguide_sim::Outcome::Reached)
+                .filter(|r| {
+                    !matches!(
+                        r.outcome,
+                        mavguide_sim::Outcome::Reached | mavguide_sim::Outcome::Infeasible
+                    )
+                })
                 .map(|r| FailureReport {
                     index: r.index,
                     start: [r.start.position.east, r.start.position.north],

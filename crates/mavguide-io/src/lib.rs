@@ -11,7 +11,7 @@ mod trajectory;
 
 pub use batch::{
     is_runs_csv, read_runs_csv, write_runs_csv, BatchReport, BatchRows, FailureReport, RunRow,
-    SkippedReport, RUNS_HEADER,
+    SkippedReport, RUN_COLUMNS,
 };
 pub use report::{read_run_json, CollisionReport, RunJsonFile, RunReport, TransitionReport};
 pub use scenario::{

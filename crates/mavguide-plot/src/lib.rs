@@ -47,7 +47,7 @@
 //!                                        heading: Heading::NORTH }];
 //! let target = TargetTrack::Fixed(Vec2::new(-15.0, 100.0));
 //! let flight = FlightView { samples: &samples, transitions: &transitions, collision: None,
-//!                           target: &target, label: None };
+//!                           target: &target, label: None, states: &mavguide_core::THESIS_STATES };
 //! let svg = map_flight(&world, &flight, &PlotOptions::default(), Format::Svg).unwrap();
 //! assert!(String::from_utf8(svg).unwrap().contains("id=\"trajectory\""));
 //! ```
@@ -80,6 +80,8 @@ pub struct FlightView<'a> {
     pub target: &'a TargetTrack,
     /// A name for the flight, shown in the map's key line.
     pub label: Option<String>,
+    /// The guidance's states, numbered in the key line (empty: those the transitions show).
+    pub states: &'a [mavguide_core::StateLabel],
 }
 
 impl<'a> FlightView<'a> {
@@ -91,6 +93,7 @@ impl<'a> FlightView<'a> {
             collision: result.collision,
             target,
             label: None,
+            states: result.states,
         }
     }
 }

@@ -5,7 +5,7 @@ use crate::scene::{
     cross, decimate, polyline, star, Anchor, Attrs, Node, Rect, Rgb, Scene, Shape, Style, Text,
 };
 use crate::{check_size, BatchRunView, FlightView, PlotError, PlotOptions};
-use mavguide_core::{State, Vec2};
+use mavguide_core::Vec2;
 use mavguide_sim::{Outcome, TargetTrack};
 use mavguide_world::World;
 
@@ -17,6 +17,8 @@ const TRACK: Rgb = Rgb(0x8a, 0x5a, 0x00);
 const COLLISION: Rgb = Rgb(0xd6, 0x1e, 0x1e);
 const REACHED: Rgb = Rgb(0x1f, 0x6f, 0xc8);
 const TIMEOUT: Rgb = Rgb(0xff, 0x8c, 0x00);
+/// Starts the judge found infeasible (not flown).
+const INFEASIBLE: Rgb = Rgb(0x9c, 0xa3, 0xaf);
 const FONT: f64 = 13.0;
 
 /// Extent W, S, E, N of some points, with a margin of 5 % of the larger side (at least 2 m).
@@ -421,14 +423,14 @@ pub(crate) fn flight_scene(
         items.push((Some(line_swatch(TRAJECTORY, 1.6)), l.clone(), "flight"));
     }
     items.push((None, "States:".into(), "state-key"));
-    for st in [
-        State::Straight,
-        State::TargetHold,
-        State::MaxTurn,
-        State::HoldAlongObs,
-        State::HeadToCorner,
-    ] {
-        items.push((None, format!("{} {}", st.number(), st.name()), "state-key"));
+    let mut shown: Vec<mavguide_core::StateLabel> = flight.states.to_vec();
+    if shown.is_empty() {
+        shown = flight.transitions.iter().map(|t| t.to).collect();
+        shown.sort_by_key(|s| s.number);
+        shown.dedup();
+    }
+    for st in shown {
+        items.push((None, format!("{} {}", st.number, st.name), "state-key"));
     }
     scene.nodes.push(Node::group(
         Attrs::id("key"),
@@ -442,6 +444,7 @@ fn outcome_style(o: Outcome) -> (Rgb, f64, &'static str) {
         Outcome::Reached => (REACHED, 1.0, "reached"),
         Outcome::Collided => (COLLISION, 1.4, "collided"),
         Outcome::Timeout => (TIMEOUT, 1.2, "timeout"),
+        Outcome::Infeasible => (INFEASIBLE, 1.0, "infeasible"),
     }
 }
 
@@ -470,9 +473,10 @@ pub(crate) fn batch_scene(
     // Reached runs first, failures over them.
     let mut order: Vec<usize> = (0..runs.len()).collect();
     order.sort_by_key(|&i| match runs[i].outcome {
-        Outcome::Reached => 0,
-        Outcome::Timeout => 1,
-        Outcome::Collided => 2,
+        Outcome::Infeasible => 0,
+        Outcome::Reached => 1,
+        Outcome::Timeout => 2,
+        Outcome::Collided => 3,
     });
     for &i in &order {
         let r = &runs[i];
@@ -509,13 +513,18 @@ pub(crate) fn batch_scene(
     }
     for (i, r) in runs.iter().enumerate() {
         let (x, y) = pt(&f, r.start);
+        let infeasible = r.outcome == Outcome::Infeasible;
         starts.push(Node::shape(
-            Attrs::class("start")
-                .data("run", i.to_string())
-                .data("east", fmt_m(r.start.east))
-                .data("north", fmt_m(r.start.north)),
+            Attrs::class(if infeasible {
+                "start infeasible"
+            } else {
+                "start"
+            })
+            .data("run", i.to_string())
+            .data("east", fmt_m(r.start.east))
+            .data("north", fmt_m(r.start.north)),
             star(x, y, 6.0),
-            Style::fill(Rgb::BLACK),
+            Style::fill(if infeasible { INFEASIBLE } else { Rgb::BLACK }),
         ));
     }
     layers.push(Node::group(Attrs::id("runs"), paths));
@@ -533,7 +542,7 @@ pub(crate) fn batch_scene(
         scene.nodes.push(t);
     }
     let count = |o: Outcome| runs.iter().filter(|r| r.outcome == o).count();
-    let items = vec![
+    let mut items = vec![
         (
             Some(line_swatch(REACHED, 2.0)),
             format!("reached ({})", count(Outcome::Reached)),
@@ -569,6 +578,18 @@ pub(crate) fn batch_scene(
             "start",
         ),
     ];
+    let infeasible = count(Outcome::Infeasible);
+    if infeasible > 0 {
+        items.push((
+            Some(Node::shape(
+                Attrs::class("swatch"),
+                star(10.0, 0.0, 6.0),
+                Style::fill(INFEASIBLE),
+            )),
+            format!("infeasible start, not flown ({infeasible})"),
+            "infeasible",
+        ));
+    }
     scene.nodes.push(Node::group(
         Attrs::id("legend").data("runs", runs.len().to_string()),
         key_line(items, f.px.x, top - 12.0),

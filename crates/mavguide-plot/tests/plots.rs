@@ -118,6 +118,7 @@ fn view<'a>(h: &'a Hand, collision: Option<Collision>) -> FlightView<'a> {
         collision,
         target: &h.target,
         label: Some("hand-made".into()),
+        states: &mavguide_core::THESIS_STATES,
     }
 }
 

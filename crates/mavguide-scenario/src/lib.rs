@@ -28,7 +28,7 @@
 
 mod modes;
 
-pub use modes::{state_label, GuidanceMode, VehicleKind};
+pub use modes::{state_label, states_of, GuidanceMode, VehicleKind};
 
 use mavguide_core::{
     Automaton, Guidance, Heading, RaySensorSpec, SensorKind, ThesisParams, TurnCapability, Vec2,
@@ -217,10 +217,12 @@ fn problem(field: &'static str, text: impl Into<String>) -> ScenarioError {
 /// A scenario checked and made ready to fly, once for any number of flights from other
 /// starts to other targets (a batch): what is costly to work out (the 6-DOF aircraft's turn
 /// capability) is worked out here.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Prepared<'s> {
     scenario: &'s Scenario,
     turn: Option<TurnCapability>,
+    /// The turn capability for judging, worked out on first use.
+    judge_turn: std::sync::OnceLock<Result<TurnCapability, ScenarioError>>,
 }
 
 impl Scenario {
@@ -248,6 +250,7 @@ impl Scenario {
         Ok(Prepared {
             scenario: self,
             turn,
+            judge_turn: std::sync::OnceLock::new(),
         })
     }
 
@@ -277,6 +280,16 @@ impl Prepared<'_> {
     /// How the aircraft turns, if the guidance needed it (worked out once, by `prepare`).
     pub fn turn_capability(&self) -> Option<TurnCapability> {
         self.turn
+    }
+
+    /// How the aircraft turns, for the judge (worked out once, whatever the guidance).
+    pub fn judge_turn_capability(&self) -> Result<TurnCapability, ScenarioError> {
+        if let Some(t) = self.turn {
+            return Ok(t);
+        }
+        self.judge_turn
+            .get_or_init(|| self.scenario.vehicle.turn_capability())
+            .clone()
     }
 
     /// Checks the scenario against `world` (start and target in free space) and flies it.

@@ -73,3 +73,12 @@ pub fn state_label(name: &str) -> Option<StateLabel> {
         .flat_map(|m| m.states().iter().copied())
         .find(|s| s.name == name)
 }
+
+/// The states of the mode whose states include `state` (empty if none does).
+pub fn states_of(state: StateLabel) -> &'static [StateLabel] {
+    GuidanceMode::ALL
+        .into_iter()
+        .map(GuidanceMode::states)
+        .find(|states| states.contains(&state))
+        .unwrap_or(&[])
+}

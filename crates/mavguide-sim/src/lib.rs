@@ -82,6 +82,9 @@ pub enum Outcome {
     Collided,
     /// Neither within the time limit.
     Timeout,
+    /// Not flown: the batch judge found that no manoeuvre of the aircraft avoids the walls
+    /// from the start, or that no path leads to the target. [`fly`] never returns it.
+    Infeasible,
 }
 
 impl Outcome {
@@ -91,6 +94,7 @@ impl Outcome {
             Outcome::Reached => "reached",
             Outcome::Collided => "collided",
             Outcome::Timeout => "timeout",
+            Outcome::Infeasible => "infeasible",
         }
     }
 }
@@ -169,6 +173,8 @@ pub struct FlightResult {
     pub scans: Option<ScanLog>,
     /// When the guidance's bounded memory first filled up, if it did, s.
     pub memory_full_at_s: Option<f64>,
+    /// Every state the guidance can report (for keys and axes).
+    pub states: &'static [StateLabel],
 }
 
 /// The scans of a recorded flight: `ranges_m[k * rays + i]` is ray `i` at trajectory sample `k`
@@ -200,6 +206,7 @@ impl FlightResult {
         transitions: Vec<TransitionRecord>,
         outcome: Outcome,
         collision_radius_m: f64,
+        states: &'static [StateLabel],
     ) -> FlightResult {
         let mut path_length_m = 0.0;
         let mut min_clearance_m = f64::INFINITY;
@@ -235,6 +242,7 @@ impl FlightResult {
                     trajectory: samples,
                     scans: None,
                     memory_full_at_s: None,
+                    states,
                 }
             }
         };
@@ -258,6 +266,7 @@ impl FlightResult {
             trajectory: samples,
             scans: None,
             memory_full_at_s: None,
+            states,
         }
     }
 }
@@ -265,9 +274,14 @@ impl FlightResult {
 impl Outcome {
     /// The outcome called `name` (DESIGN.md's names).
     pub fn from_name(name: &str) -> Option<Outcome> {
-        [Outcome::Reached, Outcome::Collided, Outcome::Timeout]
-            .into_iter()
-            .find(|o| o.name() == name)
+        [
+            Outcome::Reached,
+            Outcome::Collided,
+            Outcome::Timeout,
+            Outcome::Infeasible,
+        ]
+        .into_iter()
+        .find(|o| o.name() == name)
     }
 }
 
@@ -534,5 +548,6 @@ pub fn fly(
         trajectory,
         scans,
         memory_full_at_s,
+        states: guidance.states(),
     }
 }

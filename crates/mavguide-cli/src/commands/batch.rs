@@ -167,7 +167,9 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
             };
             let (_, f) = mavguide_experiments::fly_run(world, template, &planned)
                 .map_err(|e| Failure::Other(e.to_string()))?;
-            flown.push((r.index, f));
+            if let Some(f) = f {
+                flown.push((r.index, f));
+            }
         }
         let mut view = mavguide_report::BatchView::new(
             first,
@@ -260,13 +262,15 @@ fn print_batch_table(
     println!();
     let param = sweep_param.as_deref().unwrap_or("");
     println!(
-        "{:>12} {:>5} {:>7} {:>8} {:>7} {:>17} {:>10} {:>10} {:>6} {:>7} {:>9} {:>9}",
+        "{:>12} {:>5} {:>5} {:>7} {:>8} {:>7} {:>17} {:>5} {:>9} {:>10} {:>6} {:>7} {:>8} {:>8}",
         if param.is_empty() { "" } else { "value" },
         "runs",
+        "feas.",
         "reached",
         "collided",
         "timeout",
         "success (95% CI)",
+        "SPL",
         "clear. m",
         "miss med m",
         "loops",
@@ -276,15 +280,17 @@ fn print_batch_table(
     );
     for (v, r) in sweep_values.iter().zip(reports) {
         println!(
-            "{:>12} {:>5} {:>7} {:>8} {:>7} {:>5.1}% ({:>4.1}-{:>5.1}) {:>10} {:>10} {:>6} {:>7} {:>9.3} {:>9.3}",
+            "{:>12} {:>5} {:>5} {:>7} {:>8} {:>7} {:>5.1}% ({:>4.1}-{:>5.1}) {:>5} {:>9} {:>10} {:>6} {:>7} {:>8.3} {:>8.3}",
             v.as_deref().unwrap_or(""),
             r.runs,
+            r.feasible,
             r.reached,
             r.collided,
             r.timeout,
             100.0 * r.success_rate,
             100.0 * r.success_ci95[0],
             100.0 * r.success_ci95[1],
+            r.spl.map_or_else(|| "-".to_owned(), |x| format!("{x:.3}")),
             fmt_m(r.min_clearance_m),
             fmt_m(r.median_min_target_distance_m),
             r.loops,
@@ -302,6 +308,7 @@ fn print_batch_table(
             .iter()
             .filter(|r| r.outcome != mavguide_sim::Outcome::Reached)
             .collect();
+        // Infeasible runs are listed with their reason, among the failures.
         if failures.is_empty() {
             continue;
         }
@@ -311,8 +318,12 @@ fn print_batch_table(
             None => println!("failures:"),
         }
         for r in failures {
+            let detail = match &r.infeasible {
+                Some(why) => format!("not flown: {why}"),
+                None => format!("after {:.1} s", r.time_s),
+            };
             println!(
-                "  run {:>3}: ({:>7.1}, {:>7.1}) -> ({:>7.1}, {:>7.1})  {:<9} {:<22} after {:.1} s",
+                "  run {:>3}: ({:>7.1}, {:>7.1}) -> ({:>7.1}, {:>7.1})  {:<10} {:<22} {detail}",
                 r.index,
                 r.start.position.east,
                 r.start.position.north,
@@ -320,7 +331,6 @@ fn print_batch_table(
                 r.target.north,
                 r.outcome.name(),
                 r.class.name(),
-                r.time_s
             );
         }
     }

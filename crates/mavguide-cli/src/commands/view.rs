@@ -130,12 +130,17 @@ fn load(
         .as_ref()
         .map_or(mavguide_sim::SimConfig::default(), |s| s.sim)
         .collision_radius_m;
+    let states = flight
+        .samples
+        .first()
+        .map_or(&[][..], |s| mavguide_scenario::states_of(s.state));
     let result = FlightResult::from_recording(
         &loaded.world,
         flight.samples,
         flight.transitions,
         outcome,
         collision_radius,
+        states,
     );
     let saved = Saved::Flight {
         result: Box::new(result),
