@@ -130,7 +130,7 @@ impl Default for EnhancedParams {
             plan_clearance_m: 3.0,
             near_wall_factor: 3.0,
             no_escape_factor: 5.0,
-            lookahead_m: 8.0,
+            lookahead_m: 12.0,
             replan_period_s: 2.0,
             replan_min_interval_s: 0.1,
             link_gap_m: 3.0,
@@ -648,6 +648,15 @@ impl<'a> Enhanced<'a> {
         if choice.is_none() {
             let holds: &[f64] = if escaping { &[long] } else { &[long, step] };
             'search: for &hold in holds {
+                // In a tight spot, a command that still keeps an escape is kept: searching
+                // afresh each step from the follower's command would turn one way, then the
+                // other.
+                if let (true, true, Some(c)) = (hold < long, avoiding, self.committed) {
+                    if let Some(side) = clear(c.command, hold) {
+                        choice = Some((c.command, hold, side, AVOID));
+                        break 'search;
+                    }
+                }
                 for (k, &c) in candidates.iter().enumerate() {
                     let cmd = YawRate::from_rps(c);
                     let Some(side) = clear(cmd, hold) else {
