@@ -60,16 +60,83 @@ pub struct GuardSettings {
     pub hold_s: f64,
 }
 
-/// True when holding `command` for `hold_s` from `state`, then turning `side` at the full
-/// usable rate through a whole circle, stays clear of every remembered wall.
+/// An escape: hold `command` for the settings' hold, fly straight for `runout_s`, then turn
+/// `side` at the usable rate through a full circle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Escape {
+    /// Held first.
+    pub command: YawRate,
+    /// Straight flight after the hold, s (0: the turn follows the hold).
+    pub runout_s: f64,
+    /// Which way the circle turns.
+    pub side: Side,
+}
+
+/// What the scan sees now: the free space in front of its returns. An escape that runs out
+/// straight must stay in it, not only clear of remembered walls: the run-out may reach past
+/// what memory holds.
+#[derive(Clone, Copy, Debug)]
+pub struct View<'a> {
+    /// Where the scan was taken.
+    pub position: Vec2,
+    /// The heading it was taken with.
+    pub heading: mavguide_core::Heading,
+    /// The scan.
+    pub scan: mavguide_core::Scan<'a>,
+    /// How far in front of a return a point must be.
+    pub margin_m: f64,
+}
+
+impl View<'_> {
+    /// True when `p` is in the field of view and nearer than the returns of the rays either
+    /// side of its bearing (or than the range, where they returned nothing), by the margin.
+    pub fn is_free(&self, p: Vec2) -> bool {
+        let d = p - self.position;
+        let r = d.norm();
+        if r < 1e-9 {
+            return true;
+        }
+        let g = self.scan.geometry;
+        let n = self.scan.ranges_m.len().min(g.rays as usize);
+        if n == 0 {
+            return false;
+        }
+        let beta = self
+            .heading
+            .turn_to(mavguide_core::Heading::of(d))
+            .radians();
+        let half = g.fov.radians() / 2.0;
+        let step = g.step().radians();
+        if libm::fabs(beta) > half + 0.5 * step {
+            return false;
+        }
+        let i = if step > 0.0 {
+            libm::round((beta + half) / step).clamp(0.0, (n - 1) as f64) as usize
+        } else {
+            0
+        };
+        let lo = i.saturating_sub(1);
+        let hi = (i + 1).min(n - 1);
+        let mut reach = g.range_m;
+        for &x in &self.scan.ranges_m[lo..=hi] {
+            if x.is_finite() && x < reach {
+                reach = x;
+            }
+        }
+        r <= reach - self.margin_m
+    }
+}
+
+/// True when `escape`, flown from `state`, stays clear of every remembered wall (and, if it
+/// runs out straight, inside what `view` sees free).
 pub fn escape_is_clear(
     map: &LocalMap<'_>,
     state: TurnState,
-    command: YawRate,
-    side: Side,
+    escape: &Escape,
     g: &GuardSettings,
+    view: Option<&View<'_>>,
 ) -> bool {
-    first_contact_s(map, state, command, side, g, Layer::Margin).is_none()
+    first_contact_s(map, state, escape, g, Layer::Margin, view).is_none()
 }
 
 /// What a predicted point is checked against.
@@ -81,38 +148,49 @@ pub enum Layer {
     Wall,
 }
 
-/// How long the manoeuvre of [`escape_is_clear`] flies before its first point in `layer`, s;
-/// `None` if it never meets one.
+/// How long `escape` flies before its first point in `layer` (or out of `view`'s free space,
+/// once it runs out), s; `None` if it never meets one.
 pub fn first_contact_s(
     map: &LocalMap<'_>,
     state: TurnState,
-    command: YawRate,
-    side: Side,
+    escape: &Escape,
     g: &GuardSettings,
     layer: Layer,
+    view: Option<&View<'_>>,
 ) -> Option<f64> {
-    let blocked = |p: Vec2| match layer {
-        Layer::Margin => map.is_near_point(p),
-        Layer::Wall => map.is_hit(crate::map::cell_of(p)),
+    let runs_out = escape.runout_s > 0.0;
+    let blocked = |p: Vec2, seen: bool| {
+        let wall = match layer {
+            Layer::Margin => map.is_near_point(p),
+            Layer::Wall => map.is_hit(crate::map::cell_of(p)),
+        };
+        wall || (seen && runs_out && view.is_some_and(|v| !v.is_free(p)))
     };
     let rate = g.cap.usable_yaw_rate_rps;
     let hold_steps = libm::ceil(g.hold_s / g.sample_s) as usize;
+    let runout_steps = libm::ceil(escape.runout_s / g.sample_s) as usize;
     // Settle into the turn for five lag time constants (predicted step by step: the rate is then
     // within 1 % of the command), then a full circle at the commanded rate, its points by
     // rotation.
     let settle_steps = libm::ceil(5.0 * g.cap.yaw_lag_s / g.sample_s) as usize;
-    let escape = YawRate::from_rps(side.sign() * rate);
+    let turn = YawRate::from_rps(escape.side.sign() * rate);
     let mut s = state;
     let mut t = 0.0;
-    for k in 0..hold_steps + settle_steps {
-        let cmd = if k < hold_steps { command } else { escape };
+    for k in 0..hold_steps + runout_steps + settle_steps {
+        let cmd = if k < hold_steps {
+            escape.command
+        } else if k < hold_steps + runout_steps {
+            YawRate::ZERO
+        } else {
+            turn
+        };
         s = s.advanced(cmd, g.sample_s, &g.cap);
         t += g.sample_s;
-        if blocked(s.position) {
+        if blocked(s.position, k >= hold_steps) {
             return Some(t);
         }
     }
-    let r = escape.rps();
+    let r = turn.rps();
     if libm::fabs(r) < 1e-6 {
         return None;
     }
@@ -134,7 +212,7 @@ pub fn first_contact_s(
             -offset.east * sd + offset.north * cd,
         );
         t += g.sample_s;
-        if blocked(centre + offset) {
+        if blocked(centre + offset, true) {
             return Some(t);
         }
     }
@@ -161,6 +239,14 @@ mod tests {
         }
     }
 
+    fn circle(command: YawRate, side: Side) -> Escape {
+        Escape {
+            command,
+            runout_s: 0.0,
+            side,
+        }
+    }
+
     fn north() -> TurnState {
         TurnState {
             position: Vec2::new(0.0, 0.0),
@@ -180,16 +266,16 @@ mod tests {
         assert!(!escape_is_clear(
             &map,
             north(),
-            YawRate::ZERO,
-            Side::Right,
-            &g
+            &circle(YawRate::ZERO, Side::Right),
+            &g,
+            None
         ));
         assert!(escape_is_clear(
             &map,
             north(),
-            YawRate::ZERO,
-            Side::Left,
-            &g
+            &circle(YawRate::ZERO, Side::Left),
+            &g,
+            None
         ));
         // Held straight for 3 s first, the left circle still clears a wall 30 m ahead?
         let mut slots2 = vec![Chunk::EMPTY; 256];
@@ -199,17 +285,17 @@ mod tests {
         assert!(!escape_is_clear(
             &ahead,
             north(),
-            YawRate::ZERO,
-            Side::Left,
-            &hold
+            &circle(YawRate::ZERO, Side::Left),
+            &hold,
+            None
         ));
         let hold = GuardSettings { hold_s: 1.0, ..g };
         assert!(escape_is_clear(
             &ahead,
             north(),
-            YawRate::ZERO,
-            Side::Left,
-            &hold
+            &circle(YawRate::ZERO, Side::Left),
+            &hold,
+            None
         ));
     }
 
@@ -225,16 +311,16 @@ mod tests {
         assert!(!escape_is_clear(
             &on,
             north(),
-            YawRate::ZERO,
-            Side::Left,
-            &g
+            &circle(YawRate::ZERO, Side::Left),
+            &g,
+            None
         ));
         assert!(escape_is_clear(
             &on,
             north(),
-            YawRate::ZERO,
-            Side::Right,
-            &g
+            &circle(YawRate::ZERO, Side::Right),
+            &g,
+            None
         ));
         let mut slots2 = vec![Chunk::EMPTY; 256];
         let mut off = LocalMap::new(&mut slots2, 0.5);
@@ -242,9 +328,57 @@ mod tests {
         assert!(escape_is_clear(
             &off,
             north(),
-            YawRate::ZERO,
-            Side::Left,
-            &g
+            &circle(YawRate::ZERO, Side::Left),
+            &g,
+            None
         ));
+    }
+
+    #[test]
+    fn a_run_out_escape_stays_in_what_the_scan_sees_free() {
+        // A 10 m street (walls at east +-5): no circle of 6.25 m radius fits, left or right.
+        let mut slots = vec![Chunk::EMPTY; 1024];
+        let mut street = LocalMap::new(&mut slots, 1.0);
+        street.mark_segment(Vec2::new(5.0, -20.0), Vec2::new(5.0, 8.0), |_| ());
+        street.mark_segment(Vec2::new(-5.0, -20.0), Vec2::new(-5.0, 8.0), |_| ());
+        let g = settings();
+        for side in [Side::Left, Side::Right] {
+            assert!(!escape_is_clear(&street, north(), &circle(YawRate::ZERO, side), &g, None));
+        }
+        // The street ends 8 m ahead, in open space: a straight run-out of 2 s, then a circle,
+        // is clear of the walls...
+        let runout = Escape {
+            command: YawRate::ZERO,
+            runout_s: 2.0,
+            side: Side::Left,
+        };
+        assert!(escape_is_clear(&street, north(), &runout, &g, None));
+        // ...and inside what a scan sees free when the open space is in view...
+        let geometry = mavguide_core::ScanGeometry {
+            fov: mavguide_core::Angle::from_degrees(240.0),
+            rays: 49,
+            range_m: 30.0,
+        };
+        let ranges = [f64::INFINITY; 49];
+        let open = View {
+            position: Vec2::new(0.0, 0.0),
+            heading: Heading::NORTH,
+            scan: mavguide_core::Scan {
+                geometry,
+                ranges_m: &ranges,
+            },
+            margin_m: 1.0,
+        };
+        assert!(escape_is_clear(&street, north(), &runout, &g, Some(&open)));
+        // ...but not when the scan sees a wall 12 m ahead that memory does not hold yet.
+        let blocked = [12.0; 49];
+        let closed = View {
+            scan: mavguide_core::Scan {
+                geometry,
+                ranges_m: &blocked,
+            },
+            ..open
+        };
+        assert!(!escape_is_clear(&street, north(), &runout, &g, Some(&closed)));
     }
 }

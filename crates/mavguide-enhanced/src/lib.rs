@@ -295,12 +295,11 @@ pub enum SetupError {
     Turn,
 }
 
-/// The guard's plan in force: hold `command` until `until_s`, then turn `side`.
+/// The guard's plan in force: the escape found last, its hold ending at `hold_until_s`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Committed {
-    command: YawRate,
-    until_s: f64,
-    side: Side,
+    escape: guard::Escape,
+    hold_until_s: f64,
 }
 
 /// Enhanced guidance.
@@ -594,7 +593,9 @@ impl<'a> Enhanced<'a> {
     /// the command nearest it that keeps one open after a while; failing that, the nearest that
     /// keeps one open after a step; failing that, the escape in force. Once escaping, the
     /// aircraft goes back to commands only when one keeps an escape open after a while, so that
-    /// it does not swing between escapes.
+    /// it does not swing between escapes. An escape is a full circle after the hold, or, where no
+    /// circle fits (a narrow street), a straight run-out into space the scan sees free, then the
+    /// circle.
     fn guard(&mut self, input: &GuidanceInput<'_>, desired: YawRate) -> (YawRate, StateLabel) {
         let step = self.params.guard_sample_s;
         let now = TurnState {
@@ -602,7 +603,18 @@ impl<'a> Enhanced<'a> {
             heading: input.heading,
             yaw_rate: input.yaw_rate,
         };
-        let preferred = self.committed.map_or(Side::of(desired.rps()), |c| c.side);
+        let view = match input.sensing {
+            Sensing::Scan(scan) => Some(guard::View {
+                position: input.position,
+                heading: input.heading,
+                scan,
+                margin_m: self.params.guard_margin_m,
+            }),
+            Sensing::Rays(_) => None,
+        };
+        let preferred = self
+            .committed
+            .map_or(Side::of(desired.rps()), |c| c.escape.side);
         let w = self.escape.usable_yaw_rate_rps;
         let f = self.cap.usable_yaw_rate_rps;
         // The desired command first, then the others of a ladder of rates: those turning the
@@ -629,20 +641,33 @@ impl<'a> Enhanced<'a> {
             sample_s: step,
             hold_s,
         };
+        let runouts = [0.0, 0.5, 1.0, 1.5, 2.0];
         let clear = |cmd: YawRate, hold_s: f64| {
-            [preferred, preferred.other()]
-                .into_iter()
-                .find(|&side| escape_is_clear(&self.map, now, cmd, side, &settings(hold_s)))
+            // Run-outs only after gentle commands: they are straight lines.
+            let gentle = libm::fabs(cmd.rps()) <= 0.25 * f + 1e-9;
+            for &runout_s in runouts.iter().take(if gentle { runouts.len() } else { 1 }) {
+                for side in [preferred, preferred.other()] {
+                    let e = guard::Escape {
+                        command: cmd,
+                        runout_s,
+                        side,
+                    };
+                    if escape_is_clear(&self.map, now, &e, &settings(hold_s), view.as_ref()) {
+                        return Some(e);
+                    }
+                }
+            }
+            None
         };
-        let mut choice: Option<(YawRate, f64, Side, StateLabel)> = None;
+        let mut choice: Option<(guard::Escape, f64, StateLabel)> = None;
         // Once avoiding, avoid for a while: back and forth at the edge of what is clear would
         // swing the aircraft about.
         let dwelling = avoiding && input.t_s - self.avoid_since_s < self.params.guard_dwell_s;
-        if let Some(side) = (!dwelling).then(|| clear(desired, desired_hold)).flatten() {
-            choice = Some((desired, desired_hold, side, FOLLOW));
+        if let Some(e) = (!dwelling).then(|| clear(desired, desired_hold)).flatten() {
+            choice = Some((e, desired_hold, FOLLOW));
         } else if let (true, Some(c)) = (avoiding, self.committed) {
-            if let Some(side) = clear(c.command, long) {
-                choice = Some((c.command, long, side, AVOID));
+            if let Some(e) = clear(c.escape.command, long) {
+                choice = Some((e, long, AVOID));
             }
         }
         if choice.is_none() {
@@ -652,65 +677,59 @@ impl<'a> Enhanced<'a> {
                 // afresh each step from the follower's command would turn one way, then the
                 // other.
                 if let (true, true, Some(c)) = (hold < long, avoiding, self.committed) {
-                    if let Some(side) = clear(c.command, hold) {
-                        choice = Some((c.command, hold, side, AVOID));
+                    if let Some(e) = clear(c.escape.command, hold) {
+                        choice = Some((e, hold, AVOID));
                         break 'search;
                     }
                 }
                 for (k, &c) in candidates.iter().enumerate() {
                     let cmd = YawRate::from_rps(c);
-                    let Some(side) = clear(cmd, hold) else {
+                    let Some(found) = clear(cmd, hold) else {
                         continue;
                     };
                     if k == 0 {
-                        choice = Some((cmd, hold, side, FOLLOW));
+                        choice = Some((found, hold, FOLLOW));
                         break 'search;
                     }
                     // Of the rates between the desired one (not clear) and this one (clear),
                     // the one nearest the desired that is still clear, by bisection: avoiding
                     // then bends the path no more than it must.
-                    let (mut bad, mut good, mut good_side) = (d, c, side);
+                    let (mut bad, mut good) = (d, found);
                     for _ in 0..4 {
-                        let mid = 0.5 * (bad + good);
+                        let mid = 0.5 * (bad + good.command.rps());
                         match clear(YawRate::from_rps(mid), hold) {
-                            Some(s) => {
-                                good = mid;
-                                good_side = s;
-                            }
+                            Some(e) => good = e,
                             None => bad = mid,
                         }
                     }
-                    choice = Some((YawRate::from_rps(good), hold, good_side, AVOID));
+                    choice = Some((good, hold, AVOID));
                     break 'search;
                 }
             }
         }
-        if let Some((cmd, hold, side, state)) = choice {
+        if let Some((e, hold, state)) = choice {
             if state == AVOID && !avoiding {
                 self.avoid_since_s = input.t_s;
             }
             self.committed = Some(Committed {
-                command: cmd,
-                until_s: input.t_s + hold,
-                side,
+                escape: e,
+                hold_until_s: input.t_s + hold,
             });
-            return (cmd, state);
+            return (e.command, state);
         }
-        // No command keeps an escape: fly the one found last (its hold, then its turn), or,
-        // with none found yet (a start next to a wall), the turn that stays clear of the walls
-        // themselves the longest.
-        let settings = GuardSettings {
-            cap: self.escape,
-            sample_s: step,
-            hold_s: step,
-        };
+        // No command keeps an escape: fly the one found last (its hold, its run-out, then its
+        // turn), or, with none found yet (a start next to a wall), the turn that stays clear of
+        // the walls themselves the longest.
         let c = self.committed.unwrap_or_else(|| {
             let reach = |side: Side| {
-                let cmd = YawRate::from_rps(side.sign() * w);
-                let wall =
-                    guard::first_contact_s(&self.map, now, cmd, side, &settings, Layer::Wall);
-                let margin =
-                    guard::first_contact_s(&self.map, now, cmd, side, &settings, Layer::Margin);
+                let e = guard::Escape {
+                    command: YawRate::from_rps(side.sign() * w),
+                    runout_s: 0.0,
+                    side,
+                };
+                let g = settings(step);
+                let wall = guard::first_contact_s(&self.map, now, &e, &g, Layer::Wall, None);
+                let margin = guard::first_contact_s(&self.map, now, &e, &g, Layer::Margin, None);
                 (
                     wall.unwrap_or(f64::INFINITY),
                     margin.unwrap_or(f64::INFINITY),
@@ -719,16 +738,21 @@ impl<'a> Enhanced<'a> {
             let (a, b) = (reach(preferred), reach(preferred.other()));
             let side = if b > a { preferred.other() } else { preferred };
             Committed {
-                command: YawRate::from_rps(side.sign() * w),
-                until_s: input.t_s,
-                side,
+                escape: guard::Escape {
+                    command: YawRate::from_rps(side.sign() * w),
+                    runout_s: 0.0,
+                    side,
+                },
+                hold_until_s: input.t_s,
             }
         });
         self.committed = Some(c);
-        let cmd = if input.t_s < c.until_s {
-            c.command
+        let cmd = if input.t_s < c.hold_until_s {
+            c.escape.command
+        } else if input.t_s < c.hold_until_s + c.escape.runout_s {
+            YawRate::ZERO
         } else {
-            YawRate::from_rps(c.side.sign() * w)
+            YawRate::from_rps(c.escape.side.sign() * w)
         };
         (cmd, ESCAPE)
     }
