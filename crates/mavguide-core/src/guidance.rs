@@ -142,6 +142,8 @@ pub struct GuidanceInput<'a> {
     pub yaw_rate: YawRate,
     /// Where the target is now (the communication link's report).
     pub target: Vec2,
+    /// Within this of the target the mission is done, metres (the capture radius).
+    pub target_radius_m: f64,
     /// The sensors' report.
     pub sensing: Sensing<'a>,
 }

@@ -17,6 +17,9 @@ pub struct TurnCapability {
     pub usable_yaw_rate_rps: f64,
     /// Time constant of the yaw-rate response to a step in the command (first-order fit), s.
     pub yaw_lag_s: f64,
+    /// Time constant while the command turns the other way from the turn the aircraft is in
+    /// (a reversal: the aircraft must roll through), s; at least `yaw_lag_s`.
+    pub reversal_lag_s: f64,
 }
 
 impl TurnCapability {
@@ -33,6 +36,18 @@ impl TurnCapability {
             && self.usable_yaw_rate_rps > 0.0
             && self.yaw_lag_s.is_finite()
             && self.yaw_lag_s >= 0.0
+            && self.reversal_lag_s.is_finite()
+            && self.reversal_lag_s >= self.yaw_lag_s
+    }
+
+    /// The same lag whatever the turn: a first-order model that reverses as fast as it turns.
+    pub const fn with_one_lag(speed_mps: f64, usable_yaw_rate_rps: f64, lag_s: f64) -> Self {
+        TurnCapability {
+            speed_mps,
+            usable_yaw_rate_rps,
+            yaw_lag_s: lag_s,
+            reversal_lag_s: lag_s,
+        }
     }
 }
 
@@ -50,12 +65,19 @@ pub struct TurnState {
 
 impl TurnState {
     /// The state `dt_s` seconds on, with `command` held (clamped to the usable rate): the yaw
-    /// rate follows the command through the first-order lag in closed form, the heading by the
-    /// lag's mean rate over the interval, the position along the circular arc of that rate.
+    /// rate follows the command through the first-order lag in closed form (the reversal lag
+    /// while the command turns against a turn of more than a quarter of the usable rate), the
+    /// heading by the lag's mean rate over the interval, the position along the circular arc of
+    /// that rate.
     pub fn advanced(self, command: YawRate, dt_s: f64, cap: &TurnCapability) -> TurnState {
         let cmd = command.clamped(cap.usable_yaw_rate_rps).rps();
         let r0 = self.yaw_rate.rps();
-        let tau = cap.yaw_lag_s;
+        let reversing = cmd * r0 < 0.0 && libm::fabs(r0) > 0.25 * cap.usable_yaw_rate_rps;
+        let tau = if reversing {
+            cap.reversal_lag_s
+        } else {
+            cap.yaw_lag_s
+        };
         let (r1, mean) = if tau > 0.0 && dt_s > 0.0 {
             let decay = libm::exp(-dt_s / tau);
             (
@@ -91,11 +113,7 @@ impl TurnState {
 mod tests {
     use super::*;
 
-    const CAP: TurnCapability = TurnCapability {
-        speed_mps: 10.0,
-        usable_yaw_rate_rps: 1.0,
-        yaw_lag_s: 0.0,
-    };
+    const CAP: TurnCapability = TurnCapability::with_one_lag(10.0, 1.0, 0.0);
 
     #[test]
     fn a_held_turn_is_a_circle_of_the_minimum_radius() {
@@ -114,10 +132,7 @@ mod tests {
 
     #[test]
     fn the_lag_delays_the_turn() {
-        let lagged = TurnCapability {
-            yaw_lag_s: 0.1,
-            ..CAP
-        };
+        let lagged = TurnCapability::with_one_lag(10.0, 1.0, 0.1);
         let s0 = TurnState {
             position: Vec2::new(0.0, 0.0),
             heading: Heading::NORTH,

@@ -58,6 +58,9 @@ pub struct GuardSettings {
     pub sample_s: f64,
     /// How long the checked command is held before the escape turn begins, s.
     pub hold_s: f64,
+    /// The target and its capture radius: a manoeuvre that reaches it before any wall is a way
+    /// out too (the mission ends there).
+    pub goal: Option<(Vec2, f64)>,
 }
 
 /// An escape: hold `command` for the settings' hold, fly straight for `runout_s`, then turn
@@ -159,6 +162,7 @@ pub fn first_contact_s(
     view: Option<&View<'_>>,
 ) -> Option<f64> {
     let runs_out = escape.runout_s > 0.0;
+    let done = |p: Vec2| g.goal.is_some_and(|(c, r)| p.distance(c) < 0.9 * r);
     let blocked = |p: Vec2, seen: bool| {
         let wall = match layer {
             Layer::Margin => map.is_near_point(p),
@@ -189,6 +193,9 @@ pub fn first_contact_s(
         if blocked(s.position, k >= hold_steps) {
             return Some(t);
         }
+        if done(s.position) {
+            return None;
+        }
     }
     let r = turn.rps();
     if libm::fabs(r) < 1e-6 {
@@ -215,6 +222,9 @@ pub fn first_contact_s(
         if blocked(centre + offset, true) {
             return Some(t);
         }
+        if done(centre + offset) {
+            return None;
+        }
     }
     None
 }
@@ -229,13 +239,10 @@ mod tests {
 
     fn settings() -> GuardSettings {
         GuardSettings {
-            cap: TurnCapability {
-                speed_mps: 10.0,
-                usable_yaw_rate_rps: 1.6,
-                yaw_lag_s: 0.04,
-            },
+            cap: TurnCapability::with_one_lag(10.0, 1.6, 0.04),
             sample_s: 0.04,
             hold_s: 0.0,
+            goal: None,
         }
     }
 
@@ -343,7 +350,13 @@ mod tests {
         street.mark_segment(Vec2::new(-5.0, -20.0), Vec2::new(-5.0, 8.0), |_| ());
         let g = settings();
         for side in [Side::Left, Side::Right] {
-            assert!(!escape_is_clear(&street, north(), &circle(YawRate::ZERO, side), &g, None));
+            assert!(!escape_is_clear(
+                &street,
+                north(),
+                &circle(YawRate::ZERO, side),
+                &g,
+                None
+            ));
         }
         // The street ends 8 m ahead, in open space: a straight run-out of 2 s, then a circle,
         // is clear of the walls...
@@ -379,6 +392,12 @@ mod tests {
             },
             ..open
         };
-        assert!(!escape_is_clear(&street, north(), &runout, &g, Some(&closed)));
+        assert!(!escape_is_clear(
+            &street,
+            north(),
+            &runout,
+            &g,
+            Some(&closed)
+        ));
     }
 }

@@ -14,7 +14,7 @@
 //! use mavguide_core::{Angle, Guidance, GuidanceInput, Heading, Scan, ScanGeometry, Sensing};
 //! use mavguide_core::{TurnCapability, Vec2, YawRate};
 //! use mavguide_enhanced::{Enhanced, EnhancedParams, Storage};
-//! let cap = TurnCapability { speed_mps: 10.0, usable_yaw_rate_rps: 2.0, yaw_lag_s: 0.04 };
+//! let cap = TurnCapability::with_one_lag(10.0, 2.0, 0.04);
 //! let mut storage = Storage::new(1024, 64);
 //! let mut g = Enhanced::new(EnhancedParams::default(), cap, storage.workspace()).unwrap();
 //! let geometry = ScanGeometry { fov: Angle::from_degrees(240.0), rays: 49, range_m: 30.0 };
@@ -25,6 +25,7 @@
 //!     heading: Heading::NORTH,
 //!     yaw_rate: YawRate::ZERO,
 //!     target: Vec2::new(0.0, 100.0),
+//!     target_radius_m: 1.0,
 //!     sensing: Sensing::Scan(Scan { geometry, ranges_m: &ranges }),
 //! });
 //! assert_eq!(out.state.name, "FOLLOW");
@@ -115,6 +116,9 @@ pub struct EnhancedParams {
     /// The lookahead is at least this many times the distance flown in one yaw-rate lag (a
     /// slow aircraft must look further to follow a path without swinging about it).
     pub lookahead_lags: f64,
+    /// The follower's commands are reduced by this much toward zero (those smaller become zero),
+    /// except near the target, rad/s.
+    pub follow_dead_band_rps: f64,
     /// The follower's command is smoothed by a first-order filter of this many yaw-rate lags,
     /// so that it does not feed the aircraft's own lightly damped turn dynamics.
     pub smoothing_lags: f64,
@@ -139,13 +143,14 @@ impl Default for EnhancedParams {
             guard_dwell_s: 0.3,
             lookahead_lags: 10.0,
             smoothing_lags: 2.0,
+            follow_dead_band_rps: 0.04,
         }
     }
 }
 
 impl EnhancedParams {
     /// The names of the parameters, as the scenario's `[guidance]` table spells them.
-    pub const NAMES: [&'static str; 16] = [
+    pub const NAMES: [&'static str; 17] = [
         "turn_rate_fraction",
         "escape_rate_fraction",
         "guard_margin_m",
@@ -162,6 +167,7 @@ impl EnhancedParams {
         "guard_dwell_s",
         "lookahead_lags",
         "smoothing_lags",
+        "follow_dead_band_rps",
     ];
 
     /// A mutable reference to the parameter called `name`, or `None` for an unknown name.
@@ -183,6 +189,7 @@ impl EnhancedParams {
             "guard_dwell_s" => &mut self.guard_dwell_s,
             "lookahead_lags" => &mut self.lookahead_lags,
             "smoothing_lags" => &mut self.smoothing_lags,
+            "follow_dead_band_rps" => &mut self.follow_dead_band_rps,
             _ => return None,
         })
     }
@@ -263,6 +270,11 @@ impl EnhancedParams {
             p.smoothing_lags.is_finite() && p.smoothing_lags >= 0.0,
             "smoothing_lags",
             ">= 0",
+        )?;
+        bad(
+            p.follow_dead_band_rps.is_finite() && (0.0..=0.5).contains(&p.follow_dead_band_rps),
+            "follow_dead_band_rps",
+            "in [0, 0.5] rad/s",
         )?;
         Ok(())
     }
@@ -548,6 +560,17 @@ impl<'a> Enhanced<'a> {
         d > off_m
     }
 
+    /// The follower's command less a small dead band (away from the target): corrections of a
+    /// few centimetres are not worth a turn, and left-right ones make the aircraft dither.
+    fn dead_band(&self, raw: YawRate, input: &GuidanceInput<'_>) -> YawRate {
+        let db = self.params.follow_dead_band_rps;
+        if input.position.distance(input.target) < 2.0 * self.lookahead_m() {
+            return raw;
+        }
+        let c = raw.rps();
+        YawRate::from_rps(c.signum() * (libm::fabs(c) - db).max(0.0))
+    }
+
     /// The follower's command through its smoothing filter.
     fn smooth(&mut self, raw: YawRate, t_s: f64) -> YawRate {
         let (last, at) = self.smoothed;
@@ -618,11 +641,18 @@ impl<'a> Enhanced<'a> {
         let w = self.escape.usable_yaw_rate_rps;
         let f = self.cap.usable_yaw_rate_rps;
         // The desired command first, then the others of a ladder of rates: those turning the
-        // same way (or not at all) before those turning the other way, each by closeness.
+        // same way as the command in force when avoiding or escaping (else as the desired one),
+        // or not at all, before those turning the other way, each by closeness to the desired
+        // one. Swinging the command from one side to the other makes an aircraft that banks to
+        // turn over-bank and turn less than predicted.
         let d = desired.rps();
+        let way = match (self.state, self.committed) {
+            (Some(s), Some(c)) if s != FOLLOW => c.escape.command.rps(),
+            _ => d,
+        };
         let mut candidates = [d, f, -f, 0.5 * f, -0.5 * f, 0.25 * f, -0.25 * f, 0.0, w, -w];
         let key = |c: f64| {
-            let reverses = c * d < 0.0;
+            let reverses = c * way < 0.0;
             (u8::from(reverses), libm::fabs(c - d))
         };
         candidates[1..].sort_unstable_by(|a, b| {
@@ -640,6 +670,7 @@ impl<'a> Enhanced<'a> {
             cap: self.escape,
             sample_s: step,
             hold_s,
+            goal: Some((input.target, input.target_radius_m)),
         };
         let runouts = [0.0, 0.5, 1.0, 1.5, 2.0];
         let clear = |cmd: YawRate, hold_s: f64| {
@@ -788,7 +819,7 @@ impl Guidance for Enhanced<'_> {
             self.replan(input, edge, keep);
         }
         let (raw, heading_cmd) = self.follow(input);
-        let desired = self.smooth(raw, input.t_s);
+        let desired = self.smooth(self.dead_band(raw, input), input.t_s);
         let (cmd, state) = self.guard(input, desired);
         let state_change = (self.state != Some(state)).then_some(StateChange {
             from: self.state,
@@ -814,11 +845,7 @@ mod tests {
     /// Flies the kinematic point model down an empty corridor's centre for `steps` steps,
     /// feeding the guidance a hand-made scan of two parallel walls; returns the guidance.
     fn corridor_flight(storage: &mut Storage, half_width: f64, steps: usize) -> Enhanced<'_> {
-        let cap = TurnCapability {
-            speed_mps: 10.0,
-            usable_yaw_rate_rps: 2.0,
-            yaw_lag_s: 0.04,
-        };
+        let cap = TurnCapability::with_one_lag(10.0, 2.0, 0.04);
         let mut g = Enhanced::new(EnhancedParams::default(), cap, storage.workspace()).unwrap();
         let geometry = ScanGeometry {
             fov: Angle::from_degrees(240.0),
@@ -853,6 +880,7 @@ mod tests {
                 heading: state.heading,
                 yaw_rate: state.yaw_rate,
                 target: Vec2::new(0.0, 2000.0),
+                target_radius_m: 1.0,
                 sensing: Sensing::Scan(Scan {
                     geometry,
                     ranges_m: &ranges,

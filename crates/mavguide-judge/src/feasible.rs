@@ -164,7 +164,7 @@ impl FeasibilityOptions {
 /// let wall = MapGeometry::LineString(vec![Vec2::new(-50.0, 2.0), Vec2::new(50.0, 2.0)]);
 /// let feature = MapFeature { index: 0, part: 0, geometry: wall };
 /// let (world, _) = World::build(vec![feature], &BuildOptions::default()).unwrap();
-/// let cap = TurnCapability { speed_mps: 10.0, usable_yaw_rate_rps: 1.0, yaw_lag_s: 0.1 };
+/// let cap = TurnCapability::with_one_lag(10.0, 1.0, 0.1);
 /// let at = Vec2::new(0.0, 0.0);
 /// assert!(!start_is_feasible(&world, at, Heading::NORTH, &cap, 0.14).is_feasible());
 /// assert!(start_is_feasible(&world, at, Heading::from_degrees(180.0), &cap, 0.14).is_feasible());

@@ -89,7 +89,7 @@
 //! assert!(best.length_m > around && best.length_m < around + 0.5);
 //! assert_eq!(best.waypoints.first(), Some(&from));
 //!
-//! let cap = TurnCapability { speed_mps: 10.0, usable_yaw_rate_rps: 1.0, yaw_lag_s: 0.1 };
+//! let cap = TurnCapability::with_one_lag(10.0, 1.0, 0.1);
 //! let run = judge_run(&paths, &world, from, Heading::NORTH, to, &cap, 0.14);
 //! assert!(run.feasible_start() && run.optimal.is_some());
 //! ```

@@ -5,11 +5,7 @@ use mavguide_judge::{start_is_feasible, Feasibility, FeasibilityOptions, Infeasi
 use mavguide_world::{BuildOptions, MapFeature, MapGeometry, World};
 
 /// 10 m/s and 1 rad/s: a 10 m turn radius, with a 0.2 s lag.
-const CAP: TurnCapability = TurnCapability {
-    speed_mps: 10.0,
-    usable_yaw_rate_rps: 1.0,
-    yaw_lag_s: 0.2,
-};
+const CAP: TurnCapability = TurnCapability::with_one_lag(10.0, 1.0, 0.2);
 const R: f64 = 0.14;
 
 fn world(geoms: Vec<MapGeometry>) -> World {

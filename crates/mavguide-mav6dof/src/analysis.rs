@@ -2,8 +2,8 @@
 //! trim, the heading-rate step response, the turn capability (thesis formula of Fig. 4.2.1 and
 //! the rate the simulated aircraft sustains), and the open-loop modes.
 
-use mavguide_core::{Heading, TurnCapability, Vec2};
-use mavguide_vehicle::Pose;
+use mavguide_core::{Heading, TurnCapability, TurnState, Vec2, YawRate};
+use mavguide_vehicle::{Pose, Vehicle};
 use serde::Serialize;
 
 use crate::aircraft::{Mav6Dof, Mav6DofError};
@@ -361,32 +361,108 @@ pub fn turn_capability_with(
     Ok(rows)
 }
 
-/// How the closed-loop aircraft turns at its speed set-point, as guidance needs to know it:
-/// the usable yaw rate is the largest heading rate it sustains by the default
-/// [`SustainCriterion`] (2.1 rad/s at 10 m/s for the thesis MAV), the lag the time its course
-/// rate takes to reach 1 - 1/e of a step to that rate (a first-order fit of the response).
+/// How the closed-loop aircraft turns at its speed set-point, as guidance needs to know it.
+///
+/// Guidance predicts the aircraft as a point whose yaw rate follows the command through a
+/// first-order lag (`TurnState::advanced`: one lag for turning from straight or the same way,
+/// another while reversing a turn), and needs that prediction to bound the aircraft from
+/// outside: an escape turn checked clear must not be flown wider. The lag is the time the
+/// course rate takes to reach 1 - 1/e of a step from level flight. The reversal lag and the
+/// usable rate are fitted to the hardest manoeuvre guidance asks for, a full reversal from a
+/// steady turn one way to the same rate the other way: the usable rate is the highest, at most
+/// the sustained one ([`SustainCriterion`]), for which a reversal lag (a multiple of the
+/// reversal's measured one, the smallest that does) keeps the aircraft within
+/// [`REVERSAL_TOLERANCE_M`] of the outside of the predicted turn over the 3 s after the
+/// reversal.
+///
 /// Costs some tens of milliseconds: compute it once per set of parameters.
 pub fn guidance_turn_capability(params: &MavParams) -> Result<TurnCapability, Mav6DofError> {
     let speed = params.autopilot.speed_mps;
     Model::new(*params)?;
-    let usable = sustained_turn_rate(params, speed, &SustainCriterion::default());
-    if usable.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+    let sustained = sustained_turn_rate(params, speed, &SustainCriterion::default());
+    if sustained.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         return Err(Mav6DofError::Argument {
             name: "autopilot.speed_mps",
             value: speed,
             requirement: "a speed at which the aircraft can sustain a turn",
         });
     }
+    // Of the rates up to the sustained one at which some reversal lag makes the prediction
+    // hold, the highest.
+    let mut best = None;
+    for i in 0..10 {
+        let rate = sustained * (1.0 - 0.6 * f64::from(i) / 9.0);
+        let step_lag = step_lag_s(params, rate)?;
+        let measured = reversal_lag_s(params, rate)?;
+        for k in [1.0, 1.25, 1.5, 2.0, 3.0] {
+            let cap = TurnCapability {
+                speed_mps: speed,
+                usable_yaw_rate_rps: rate,
+                yaw_lag_s: step_lag,
+                reversal_lag_s: (k * measured).max(step_lag),
+            };
+            if reversal_strays_m(params, &cap)? <= REVERSAL_TOLERANCE_M {
+                best = Some(cap);
+                break;
+            }
+        }
+        if best.is_some() {
+            break;
+        }
+    }
+    best.ok_or(Mav6DofError::Argument {
+        name: "autopilot",
+        value: sustained,
+        requirement: "an aircraft whose turns a first-order lag describes",
+    })
+}
+
+/// The time the course rate takes to reach 1 - 1/e of a step to `rate` from level flight, s.
+fn step_lag_s(params: &MavParams, rate: f64) -> Result<f64, Mav6DofError> {
     let pose = Pose {
         position: Vec2::new(0.0, 0.0),
         heading: Heading::NORTH,
     };
     let mut mav = Mav6Dof::trimmed(*params, pose)?;
-    mav.set_command(usable);
+    mav.set_command(rate);
     let h = params.integrator.step_s;
-    let target = (1.0 - (-1.0f64).exp()) * usable;
+    let target = (1.0 - (-1.0f64).exp()) * rate;
     let mut rise = Rise::default();
-    let steps = (2.0 / h).round() as u64;
+    for k in 0..=(2.0 / h).round() as u64 {
+        if k > 0 {
+            mav.step(h);
+        }
+        rise.feed(k as f64 * h, mav.course_rate_rps() - target);
+        if rise.at.is_some() {
+            break;
+        }
+    }
+    Ok(rise.at.unwrap_or(2.0))
+}
+
+/// How far outside the predicted turn the aircraft may stray in a reversal, m.
+pub const REVERSAL_TOLERANCE_M: f64 = 0.3;
+
+/// The lag of the course rate in a reversal: from a steady turn at `-rate` (3 s after a step
+/// from level flight), the time the course rate takes, after the command is reversed to
+/// `+rate`, to cover 1 - 1/e of the way, s. A reversal is slower than a step from level
+/// flight: the aircraft must roll through twice the bank.
+fn reversal_lag_s(params: &MavParams, rate: f64) -> Result<f64, Mav6DofError> {
+    let pose = Pose {
+        position: Vec2::new(0.0, 0.0),
+        heading: Heading::NORTH,
+    };
+    let mut mav = Mav6Dof::trimmed(*params, pose)?;
+    let h = params.integrator.step_s;
+    mav.set_command(-rate);
+    for _ in 0..(3.0 / h).round() as u64 {
+        mav.step(h);
+    }
+    let from = mav.course_rate_rps();
+    mav.set_command(rate);
+    let target = from + (1.0 - (-1.0f64).exp()) * (rate - from);
+    let mut rise = Rise::default();
+    let steps = (3.0 / h).round() as u64;
     for k in 0..=steps {
         if k > 0 {
             mav.step(h);
@@ -396,11 +472,45 @@ pub fn guidance_turn_capability(params: &MavParams) -> Result<TurnCapability, Ma
             break;
         }
     }
-    Ok(TurnCapability {
-        speed_mps: speed,
-        usable_yaw_rate_rps: usable,
-        yaw_lag_s: rise.at.unwrap_or(2.0),
-    })
+    Ok(rise.at.unwrap_or(3.0))
+}
+
+/// From a steady turn at `-usable` (3 s after a step from level flight), the command reversed
+/// to `+usable`: the largest distance, over the 3 s after, by which the aircraft is outside
+/// (to the left of) the path `TurnState::advanced` predicts from the same state, m.
+fn reversal_strays_m(params: &MavParams, cap: &TurnCapability) -> Result<f64, Mav6DofError> {
+    let rate = cap.usable_yaw_rate_rps;
+    let pose = Pose {
+        position: Vec2::new(0.0, 0.0),
+        heading: Heading::NORTH,
+    };
+    let mut mav = Mav6Dof::trimmed(*params, pose)?;
+    let h = params.integrator.step_s;
+    let guidance_dt = 0.01;
+    let sub = (guidance_dt / h).round().max(1.0) as u64;
+    mav.set_command(-rate);
+    for _ in 0..(3.0 / h).round() as u64 {
+        mav.step(h);
+    }
+    let p = mav.pose();
+    let mut model = TurnState {
+        position: p.position,
+        heading: p.heading,
+        yaw_rate: YawRate::from_rps(mav.course_rate_rps()),
+    };
+    mav.set_command(rate);
+    let mut worst: f64 = 0.0;
+    for _ in 0..(3.0 / guidance_dt).round() as u64 {
+        for _ in 0..sub {
+            mav.step(h);
+        }
+        model = model.advanced(YawRate::from_rps(rate), guidance_dt, cap);
+        // Outside a right turn is to the left of the predicted heading.
+        let f = Vec2::from_heading(model.heading);
+        let left = Vec2::new(-f.north, f.east);
+        worst = worst.max((mav.pose().position - model.position).dot(left));
+    }
+    Ok(worst)
 }
 
 /// (n_max, ψ̇_max, R_min) of the thesis's coordinated-turn formula with ½ρu².

@@ -345,19 +345,19 @@ fn deterministic() {
     assert_eq!(fly().to_array(), fly().to_array());
 }
 
-/// Guidance plans with the turn the closed-loop aircraft really sustains, not a constant.
+/// Guidance plans with the turn the closed-loop aircraft really flies, not a constant: up to its
+/// sustained rate, with its measured lag from level flight and a longer one in reversals, fitted
+/// so that the prediction bounds a reversal from outside.
 #[test]
-fn guidance_turn_capability_is_the_sustained_rate_and_a_short_lag() {
+fn guidance_turn_capability_bounds_the_aircraft_in_a_reversal() {
     let cap = mavguide_mav6dof::guidance_turn_capability(&MavParams::default()).unwrap();
     assert_eq!(cap.speed_mps, 10.0);
-    assert!((cap.usable_yaw_rate_rps - 2.125).abs() < 0.02, "{cap:?}");
-    assert!(cap.yaw_lag_s > 0.01 && cap.yaw_lag_s < 0.3, "{cap:?}");
+    assert!(cap.usable_yaw_rate_rps > 1.5 && cap.usable_yaw_rate_rps <= 2.125 + 1e-9, "{cap:?}");
+    assert!(cap.yaw_lag_s > 0.1 && cap.yaw_lag_s < 0.3, "{cap:?}");
+    assert!(cap.reversal_lag_s > cap.yaw_lag_s, "{cap:?}");
     let mut slow = MavParams::default();
     slow.autopilot.speed_mps = 8.0;
     let slow = mavguide_mav6dof::guidance_turn_capability(&slow).unwrap();
     assert_eq!(slow.speed_mps, 8.0);
-    assert!(
-        slow.usable_yaw_rate_rps < cap.usable_yaw_rate_rps,
-        "{slow:?}"
-    );
+    assert!(slow.is_valid(), "{slow:?}");
 }

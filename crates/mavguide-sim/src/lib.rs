@@ -470,6 +470,7 @@ pub fn fly(
             heading: pose.heading,
             yaw_rate: vehicle.yaw_rate(),
             target,
+            target_radius_m: cfg.capture_radius_m,
             sensing,
         });
         if out.memory_full && memory_full_at_s.is_none() {

@@ -87,11 +87,11 @@ impl KinematicParams {
     /// How this aircraft turns: at its speed, up to its rate limit (which it holds exactly),
     /// with its lag.
     pub fn turn_capability(&self) -> TurnCapability {
-        TurnCapability {
-            speed_mps: self.speed_mps,
-            usable_yaw_rate_rps: self.max_yaw_rate_rps,
-            yaw_lag_s: self.yaw_time_constant_s,
-        }
+        TurnCapability::with_one_lag(
+            self.speed_mps,
+            self.max_yaw_rate_rps,
+            self.yaw_time_constant_s,
+        )
     }
 }
 
