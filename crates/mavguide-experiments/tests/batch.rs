@@ -188,3 +188,42 @@ fn a_collision_inside_a_narrow_alley_is_classed_as_a_dead_end() {
     assert_eq!(r.runs[0].class, FailureClass::DeadEnd);
     assert_eq!(Summary::of(&r).dead_ends, 1);
 }
+
+/// A start facing a wall too close to turn away from is judged infeasible: not flown, counted
+/// apart, left out of the rates; the other runs get their optimal length and SPL.
+#[test]
+fn infeasible_starts_are_counted_apart_and_rates_are_over_feasible_runs() {
+    use mavguide_experiments::{Plan, PlannedRun};
+    let world = town();
+    let run = |index, start: (f64, f64), heading_deg: f64, target: (f64, f64)| PlannedRun {
+        index,
+        start: Pose {
+            position: Vec2::new(start.0, start.1),
+            heading: Heading::from_degrees(heading_deg),
+        },
+        target: Vec2::new(target.0, target.1),
+    };
+    let plan = Plan {
+        runs: vec![
+            // 3 m south of block 2's south wall (north = 30), heading straight at it.
+            run(0, (-75.0, 27.0), 0.0, (-75.0, -150.0)),
+            // Down the 60 m street between the blocks: feasible, reached.
+            run(1, (0.0, -190.0), 0.0, (0.0, 190.0)),
+        ],
+        skipped: vec![],
+    };
+    let b = run_batch(&world, &template(), &plan, 1, &|| {}).unwrap();
+    let (bad, good) = (&b.runs[0], &b.runs[1]);
+    assert_eq!(bad.outcome, Outcome::Infeasible, "{:?}", bad.infeasible);
+    assert!(bad.infeasible.as_deref().unwrap().contains("no manoeuvre"));
+    assert_eq!(bad.time_s, 0.0);
+    assert_eq!(good.outcome, Outcome::Reached);
+    let l = good.optimal_length_m.unwrap();
+    assert!((l - 380.0).abs() < 1e-6, "{l}");
+    // Reached within the capture radius, the flown path can be a little shorter than l.
+    assert!((good.spl.unwrap() - l / good.path_length_m.max(l)).abs() < 1e-12);
+    let s = Summary::of(&b);
+    assert_eq!((s.runs, s.infeasible, s.feasible, s.reached), (2, 1, 1, 1));
+    assert_eq!(s.success_rate, 1.0);
+    assert!((s.spl - good.spl.unwrap()).abs() < 1e-12);
+}

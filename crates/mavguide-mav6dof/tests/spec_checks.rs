@@ -352,7 +352,10 @@ fn deterministic() {
 fn guidance_turn_capability_bounds_the_aircraft_in_a_reversal() {
     let cap = mavguide_mav6dof::guidance_turn_capability(&MavParams::default()).unwrap();
     assert_eq!(cap.speed_mps, 10.0);
-    assert!(cap.usable_yaw_rate_rps > 1.5 && cap.usable_yaw_rate_rps <= 2.125 + 1e-9, "{cap:?}");
+    assert!(
+        cap.usable_yaw_rate_rps > 1.5 && cap.usable_yaw_rate_rps <= 2.125 + 1e-9,
+        "{cap:?}"
+    );
     assert!(cap.yaw_lag_s > 0.1 && cap.yaw_lag_s < 0.3, "{cap:?}");
     assert!(cap.reversal_lag_s > cap.yaw_lag_s, "{cap:?}");
     let mut slow = MavParams::default();

@@ -220,6 +220,7 @@ fn problem(field: &'static str, text: impl Into<String>) -> ScenarioError {
 #[derive(Debug)]
 pub struct Prepared<'s> {
     scenario: &'s Scenario,
+    memory: EnhancedMemory,
     turn: Option<TurnCapability>,
     /// The turn capability for judging, worked out on first use.
     judge_turn: std::sync::OnceLock<Result<TurnCapability, ScenarioError>>,
@@ -249,6 +250,7 @@ impl Scenario {
         };
         Ok(Prepared {
             scenario: self,
+            memory: EnhancedMemory::default(),
             turn,
             judge_turn: std::sync::OnceLock::new(),
         })
@@ -334,7 +336,8 @@ impl Prepared<'_> {
                 let cap = self
                     .turn
                     .ok_or_else(|| problem("vehicle", "no turn capability"))?;
-                let mut storage = mavguide_enhanced::Storage::default_size();
+                let mut storage =
+                    mavguide_enhanced::Storage::new(self.memory.chunks, self.memory.window_cells);
                 let mut g = Enhanced::new(*p, cap, storage.workspace())
                     .map_err(|e| problem("guidance", format!("{e:?}")))?;
                 Ok(fly(&mut g, vehicle.as_mut()))
@@ -350,4 +353,35 @@ impl Prepared<'_> {
 /// Checks `scenario` against `world` and flies it.
 pub fn fly(world: &World, scenario: &Scenario) -> Result<FlightResult, ScenarioError> {
     scenario.prepare()?.fly(world)
+}
+
+/// How much memory enhanced guidance is given for a flight.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EnhancedMemory {
+    /// Map chunks (8 m x 8 m each), rounded up to a power of two.
+    pub chunks: usize,
+    /// Side of the planning window, 1 m cells.
+    pub window_cells: usize,
+}
+
+impl Default for EnhancedMemory {
+    /// 8,192 chunks and a 256 m window (`mavguide_enhanced::Storage::default_size`).
+    fn default() -> Self {
+        EnhancedMemory {
+            chunks: 8192,
+            window_cells: 256,
+        }
+    }
+}
+
+/// [`fly`] with enhanced guidance given `memory` instead of the default (for tests and for
+/// flights on small flight computers).
+pub fn fly_with_memory(
+    world: &World,
+    scenario: &Scenario,
+    memory: EnhancedMemory,
+) -> Result<FlightResult, ScenarioError> {
+    let mut p = scenario.prepare()?;
+    p.memory = memory;
+    p.fly(world)
 }
