@@ -2,7 +2,7 @@
 //! flight twice as long, seeing twice as many walls, makes exactly as many allocations.
 
 use mavguide_core::{Heading, Vec2};
-use mavguide_scenario::{fly, GuidanceConfig, Scenario, VehicleConfig};
+use mavguide_scenario::{GuidanceConfig, Scenario, VehicleConfig};
 use mavguide_sensors::SensorConfig;
 use mavguide_sim::{SimConfig, TargetTrack};
 use mavguide_vehicle::Pose;
