@@ -20,6 +20,10 @@ pub struct TurnCapability {
     /// Time constant while the command turns the other way from the turn the aircraft is in
     /// (a reversal: the aircraft must roll through), s; at least `yaw_lag_s`.
     pub reversal_lag_s: f64,
+    /// How far outside a turn predicted with these numbers the aircraft may fly, metres (zero
+    /// for a model that is the prediction; measured for the 6-DOF aircraft). Guidance that
+    /// keeps a clearance from walls adds it.
+    pub prediction_error_m: f64,
 }
 
 impl TurnCapability {
@@ -38,15 +42,18 @@ impl TurnCapability {
             && self.yaw_lag_s >= 0.0
             && self.reversal_lag_s.is_finite()
             && self.reversal_lag_s >= self.yaw_lag_s
+            && self.prediction_error_m.is_finite()
+            && self.prediction_error_m >= 0.0
     }
 
-    /// The same lag whatever the turn: a first-order model that reverses as fast as it turns.
+    /// An aircraft that is exactly the prediction, with the same lag whatever the turn.
     pub const fn with_one_lag(speed_mps: f64, usable_yaw_rate_rps: f64, lag_s: f64) -> Self {
         TurnCapability {
             speed_mps,
             usable_yaw_rate_rps,
             yaw_lag_s: lag_s,
             reversal_lag_s: lag_s,
+            prediction_error_m: 0.0,
         }
     }
 }

@@ -83,10 +83,11 @@ pub struct EnhancedParams {
     pub turn_rate_fraction: f64,
     /// The share of the usable yaw rate of the escape turn (1: the tightest sustained turn).
     pub escape_rate_fraction: f64,
-    /// The guard keeps every predicted point of an escape at least this far from a remembered
-    /// wall, measured between half-metre cells (so at least 0.7 m less between points: the
-    /// collision radius is 0.14 m).
-    pub guard_margin_m: f64,
+    /// The guard keeps every escape at least this far from every remembered wall, metres (the
+    /// collision radius is 0.14 m): it tests predicted points by half-metre cells against walls
+    /// dilated by this, the cells' half diagonals ([`map::CELL_QUANTISATION_M`]) and the
+    /// vehicle's prediction error.
+    pub guard_clearance_m: f64,
     /// The planner's impassable band along walls: a gap narrower than twice this is a wall.
     pub wall_clearance_m: f64,
     /// The planner prefers to keep this far from walls: nearer costs `near_wall_factor` times.
@@ -129,7 +130,7 @@ impl Default for EnhancedParams {
         Self {
             turn_rate_fraction: 0.8,
             escape_rate_fraction: 1.0,
-            guard_margin_m: 1.25,
+            guard_clearance_m: 0.3,
             wall_clearance_m: 1.5,
             plan_clearance_m: 3.0,
             near_wall_factor: 3.0,
@@ -153,7 +154,7 @@ impl EnhancedParams {
     pub const NAMES: [&'static str; 17] = [
         "turn_rate_fraction",
         "escape_rate_fraction",
-        "guard_margin_m",
+        "guard_clearance_m",
         "wall_clearance_m",
         "plan_clearance_m",
         "near_wall_factor",
@@ -175,7 +176,7 @@ impl EnhancedParams {
         Some(match name {
             "turn_rate_fraction" => &mut self.turn_rate_fraction,
             "escape_rate_fraction" => &mut self.escape_rate_fraction,
-            "guard_margin_m" => &mut self.guard_margin_m,
+            "guard_clearance_m" => &mut self.guard_clearance_m,
             "wall_clearance_m" => &mut self.wall_clearance_m,
             "plan_clearance_m" => &mut self.plan_clearance_m,
             "near_wall_factor" => &mut self.near_wall_factor,
@@ -210,9 +211,9 @@ impl EnhancedParams {
             "in (0, 1]",
         )?;
         bad(
-            p.guard_margin_m.is_finite() && (0.0..=4.0).contains(&p.guard_margin_m),
-            "guard_margin_m",
-            "in [0, 4] m",
+            p.guard_clearance_m.is_finite() && (0.0..=3.0).contains(&p.guard_clearance_m),
+            "guard_clearance_m",
+            "in [0, 3] m",
         )?;
         bad(
             p.wall_clearance_m.is_finite() && p.wall_clearance_m >= 0.0,
@@ -321,6 +322,8 @@ pub struct Enhanced<'a> {
     cap: TurnCapability,
     /// The vehicle, at the rate of the escape turn.
     escape: TurnCapability,
+    /// The guard's margin between half-metre cells, metres.
+    margin_m: f64,
     map: LocalMap<'a>,
     planner: Planner<'a>,
     path: Path,
@@ -357,6 +360,15 @@ impl<'a> Enhanced<'a> {
         if ws.side < 8 || ws.cells.len() < n || ws.heap.len() < n {
             return Err(SetupError::Window);
         }
+        // The guard's margin between cells: the clearance it promises, the cells' quantisation
+        // and how far the vehicle may fly outside its predicted turn.
+        let margin_m = params.guard_clearance_m + map::CELL_QUANTISATION_M + cap.prediction_error_m;
+        if margin_m > 4.0 {
+            return Err(SetupError::Param(
+                "guard_clearance_m",
+                "small enough that, with the vehicle's prediction error, the margin is at most 4 m",
+            ));
+        }
         let escape = TurnCapability {
             usable_yaw_rate_rps: cap.usable_yaw_rate_rps * params.escape_rate_fraction,
             ..cap
@@ -369,7 +381,8 @@ impl<'a> Enhanced<'a> {
             params,
             cap,
             escape,
-            map: LocalMap::new(ws.chunks, params.guard_margin_m),
+            margin_m,
+            map: LocalMap::new(ws.chunks, margin_m),
             planner: Planner::new(ws.cells, ws.heap, ws.side),
             path: Path::EMPTY,
             progress: follow::Progress::default(),
@@ -408,7 +421,7 @@ impl<'a> Enhanced<'a> {
             near_wall_factor: p.near_wall_factor,
             escape_radius_m: self.escape.min_turn_radius_m(),
             // The guard's margin, and half a planning cell for the grid.
-            escape_clearance_m: p.guard_margin_m + 0.5,
+            escape_clearance_m: self.margin_m + 0.5,
             no_escape_factor: p.no_escape_factor,
             turn_radius_m: self.cap.min_turn_radius_m(),
         }
@@ -631,7 +644,7 @@ impl<'a> Enhanced<'a> {
                 position: input.position,
                 heading: input.heading,
                 scan,
-                margin_m: self.params.guard_margin_m,
+                margin_m: self.margin_m,
             }),
             Sensing::Rays(_) => None,
         };

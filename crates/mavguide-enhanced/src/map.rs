@@ -15,6 +15,9 @@ use mavguide_core::Vec2;
 
 /// Side of a cell, metres.
 pub const CELL_M: f64 = 0.5;
+/// Two points in cells whose centres are `d` apart are at least `d` less this apart: the two
+/// cells' half diagonals.
+pub const CELL_QUANTISATION_M: f64 = CELL_M * core::f64::consts::SQRT_2;
 /// Cells per chunk side.
 const CHUNK: i32 = 16;
 /// Widest dilation the `near` layer supports, cells (a 4 m margin).

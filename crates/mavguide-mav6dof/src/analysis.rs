@@ -373,7 +373,8 @@ pub fn turn_capability_with(
 /// the sustained one ([`SustainCriterion`]), for which a reversal lag (a multiple of the
 /// reversal's measured one, the smallest that does) keeps the aircraft within
 /// [`REVERSAL_TOLERANCE_M`] of the outside of the predicted turn over the 3 s after the
-/// reversal.
+/// reversal; how far it does stray is the capability's `prediction_error_m`. For the thesis
+/// MAV at 10 m/s: 2.1 rad/s, a 0.17 s lag, a 0.47 s reversal lag, 0.4 m.
 ///
 /// Costs some tens of milliseconds: compute it once per set of parameters.
 pub fn guidance_turn_capability(params: &MavParams) -> Result<TurnCapability, Mav6DofError> {
@@ -395,13 +396,16 @@ pub fn guidance_turn_capability(params: &MavParams) -> Result<TurnCapability, Ma
         let step_lag = step_lag_s(params, rate)?;
         let measured = reversal_lag_s(params, rate)?;
         for k in [1.0, 1.25, 1.5, 2.0, 3.0] {
-            let cap = TurnCapability {
+            let mut cap = TurnCapability {
                 speed_mps: speed,
                 usable_yaw_rate_rps: rate,
                 yaw_lag_s: step_lag,
                 reversal_lag_s: (k * measured).max(step_lag),
+                prediction_error_m: REVERSAL_TOLERANCE_M,
             };
-            if reversal_strays_m(params, &cap)? <= REVERSAL_TOLERANCE_M {
+            let stray = reversal_strays_m(params, &cap)?;
+            if stray <= REVERSAL_TOLERANCE_M {
+                cap.prediction_error_m = stray;
                 best = Some(cap);
                 break;
             }
@@ -441,7 +445,7 @@ fn step_lag_s(params: &MavParams, rate: f64) -> Result<f64, Mav6DofError> {
 }
 
 /// How far outside the predicted turn the aircraft may stray in a reversal, m.
-pub const REVERSAL_TOLERANCE_M: f64 = 0.3;
+pub const REVERSAL_TOLERANCE_M: f64 = 0.45;
 
 /// The lag of the course rate in a reversal: from a steady turn at `-rate` (3 s after a step
 /// from level flight), the time the course rate takes, after the command is reversed to
