@@ -337,6 +337,8 @@ pub struct Enhanced<'a> {
     smoothed: (YawRate, f64),
     /// When the guard last began to avoid, s.
     avoid_since_s: f64,
+    /// The way the follower last commanded a turn: +1 right, -1 left, 0 not yet.
+    follow_side: f64,
     /// (sin, cos) of each scan ray's offset, for `geometry`.
     offsets: [(f64, f64); ScanGeometry::MAX_RAYS as usize],
     geometry: Option<ScanGeometry>,
@@ -393,6 +395,7 @@ impl<'a> Enhanced<'a> {
             plans: 0,
             smoothed: (YawRate::ZERO, f64::NAN),
             avoid_since_s: f64::NEG_INFINITY,
+            follow_side: 0.0,
             offsets: [(0.0, 1.0); ScanGeometry::MAX_RAYS as usize],
             geometry: None,
         })
@@ -574,14 +577,21 @@ impl<'a> Enhanced<'a> {
     }
 
     /// The follower's command less a small dead band (away from the target): corrections of a
-    /// few centimetres are not worth a turn, and left-right ones make the aircraft dither.
-    fn dead_band(&self, raw: YawRate, input: &GuidanceInput<'_>) -> YawRate {
-        let db = self.params.follow_dead_band_rps;
+    /// few centimetres are not worth a turn. Reversing the way the follower last turned takes
+    /// twice the dead band: for an aircraft that banks to turn, a reversal means rolling
+    /// through, and small left-right corrections make it dither.
+    fn dead_band(&mut self, raw: YawRate, input: &GuidanceInput<'_>) -> YawRate {
         if input.position.distance(input.target) < 2.0 * self.lookahead_m() {
             return raw;
         }
         let c = raw.rps();
-        YawRate::from_rps(c.signum() * (libm::fabs(c) - db).max(0.0))
+        let reverses = c * self.follow_side < 0.0;
+        let db = self.params.follow_dead_band_rps * if reverses { 2.0 } else { 1.0 };
+        let out = c.signum() * (libm::fabs(c) - db).max(0.0);
+        if out != 0.0 {
+            self.follow_side = out.signum();
+        }
+        YawRate::from_rps(out)
     }
 
     /// The follower's command through its smoothing filter.
@@ -832,7 +842,8 @@ impl Guidance for Enhanced<'_> {
             self.replan(input, edge, keep);
         }
         let (raw, heading_cmd) = self.follow(input);
-        let desired = self.smooth(self.dead_band(raw, input), input.t_s);
+        let banded = self.dead_band(raw, input);
+        let desired = self.smooth(banded, input.t_s);
         let (cmd, state) = self.guard(input, desired);
         let state_change = (self.state != Some(state)).then_some(StateChange {
             from: self.state,
