@@ -1,5 +1,5 @@
-// Opens mavguide's HTML reports (run.html and batch.html, as written by
-// `cargo run -p mavguide-report --example write_reports -- DIR`) in headless Chromium and checks
+// Opens mavguide's HTML reports (run.html, batch.html and enhanced.html, as written by
+// .ci/browser-test with the mavguide binary) in headless Chromium and checks
 // that they work: the map, the time slider, play, the batch table. Saves run.png and batch.png
 // next to the reports. Usage: node tests/browser/report.test.mjs DIR
 import { chromium } from 'playwright-core';
@@ -278,8 +278,57 @@ async function testBatch(browser) {
   await page.close();
 }
 
+// An enhanced flight with the scan sensor: the report names the enhanced states, draws the scan
+// (each ray to its return) at the slider time and hides the thesis's two rays.
+async function testEnhanced(browser) {
+  const file = join(dir, 'enhanced.html');
+  const data = embedded(file);
+  const run = data.runs[0];
+  const tr = run.trace;
+  const { page, log } = await open(browser, file);
+  check('enhanced: the report lists the enhanced states', JSON.stringify(data.states) === JSON.stringify(['FOLLOW', 'AVOID', 'ESCAPE']),
+    JSON.stringify(data.states));
+  check('enhanced: the report has the scan geometry', data.scan && data.scan.rays > 1 && data.scan.range_m > 0, JSON.stringify(data.scan));
+  check('enhanced: the trace carries scans', tr.scan && tr.scan.length > 10 && tr.scan_t.length === tr.scan.length,
+    tr.scan && tr.scan.length);
+  const k = tr.scan.findIndex((r) => r.filter((x) => x !== null).length >= 3);
+  check('enhanced: some scan sees a wall', k >= 0);
+  await setSlider(page, tr.scan_t[k] + 1e-6);
+  check('enhanced: #state shows the trace state', (await text(page, '#state')) === stateAt(data, tr, tr.scan_t[k] + 1e-6).name);
+  check('enhanced: the scan rays are drawn', await visible(page, '#scan-rays'));
+  check('enhanced: the thesis rays and their range circle are hidden', !(await visible(page, '#ray-path')) &&
+    !(await visible(page, '#ray-los')) && !(await visible(page, '#range')));
+  const returns = tr.scan[k].filter((x) => x !== null).length;
+  const drawn = parseInt(await attr(page, '#scan-rays', 'data-returns'), 10);
+  check('enhanced: one solid ray per return', drawn === returns, `${drawn} vs ${returns}`);
+  // Each solid ray is as long as its return and points at heading + its offset.
+  const d = await attr(page, '#scan-rays', 'd');
+  const segs = [...d.matchAll(/M([-\d.e]+),([-\d.e]+)L([-\d.e]+),([-\d.e]+)/g)].map((m) => m.slice(1).map(Number));
+  const i = stateAt(data, tr, tr.scan_t[k] + 1e-6).i;
+  const h = tr.h[i] * Math.PI / 180;
+  const n = data.scan.rays;
+  const fov = data.scan.fov_deg * Math.PI / 180;
+  const step = fov / (data.scan.fov_deg >= 360 ? n : n - 1);
+  let bad = [];
+  let s = 0;
+  tr.scan[k].forEach((r, j) => {
+    if (r === null) return;
+    const [x1, y1, x2, y2] = segs[s++] || [NaN, NaN, NaN, NaN];
+    const b = h - fov / 2 + step * j;
+    const len = Math.hypot(x2 - x1, y2 - y1);
+    const dirErr = Math.hypot((x2 - x1) / len - Math.sin(b), -(y2 - y1) / len - Math.cos(b));
+    if (!(Math.abs(len - r) < 0.01 && dirErr < 1e-3)) bad.push({ j, r, len, dirErr });
+  });
+  check('enhanced: rays are their returns long, along heading + offset', segs.length === returns && bad.length === 0,
+    JSON.stringify(bad.slice(0, 3)));
+  check('enhanced: the outcome badge shows the outcome', (await text(page, '#summary')).includes(run.outcome));
+  await page.screenshot({ path: join(dir, 'enhanced.png') });
+  checkClean('enhanced', log);
+  await page.close();
+}
+
 async function main() {
-  for (const f of ['run.html', 'batch.html']) {
+  for (const f of ['run.html', 'batch.html', 'enhanced.html']) {
     if (!existsSync(join(dir, f))) throw new Error(`${join(dir, f)} is missing: run the write_reports example first`);
   }
   const browser = await chromium.launch({
@@ -290,6 +339,7 @@ async function main() {
   try {
     await testRun(browser);
     await testBatch(browser);
+    await testEnhanced(browser);
   } finally {
     await browser.close();
   }

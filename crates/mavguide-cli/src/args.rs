@@ -57,6 +57,9 @@ pub struct OsmArgs {
     /// Output GeoJSON (local frame, metres).
     #[arg(short = 'o', long = "output", value_name = "MAP.geojson")]
     pub output: PathBuf,
+    /// Print no warnings, only the summary line.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
     /// Map reading (`--bbox`, `--merge-gap`, `--origin`, `--max-segment`).
     #[command(flatten)]
     pub map_args: MapArgs,

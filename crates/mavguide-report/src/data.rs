@@ -6,35 +6,30 @@
 //!   "bounds": [min_e, min_n, max_e, max_n],       // everything drawn
 //!   "buildings": [[ring, ..], ..],                // ring = [[e, n], ..], outer ring first
 //!   "walls": [[a_e, a_n, b_e, b_n], ..],          // ObstacleId(i) is element i
-//!   "states": ["STRAIGHT", ..],                   // indexed by the thesis's state number
+//!   "states": ["STRAIGHT", ..],                   // the guidance's states, by number
 //!   "sensor_range_m": 20.0,
+//!   "scan": null | {"fov_deg", "rays", "range_m"}, // the scan sensor, if the flights had one
 //!   "target_track": [[t, e, n], ..] | null,       // a moving target's track points
 //!   "runs": [{ "index", "start", "heading_deg", "target", "outcome", "class",
 //!              "time_s", "path_length_m", "min_clearance_m", "min_target_distance_m",
 //!              "collision": null | {"t_s", "east", "north", "obstacle"},
 //!              "transition_count", "transitions": [{"t_s", "from", "to", "east", "north"}],
 //!              "path": [[e, n], ..],              // empty when "trace" is given
-//!              "trace": null | { "t", "e", "n", "h" (deg), "y" (yaw-rate command, deg/s),
+//!              "trace": null | { "t", "e", "n", "h" (deg), "y" (yaw-rate command, rad/s),
 //!                                "s" (state number), "p" (obstacle index or -1),
-//!                                "te", "tn" (target), "samples_total", "step" } }],
+//!                                "te", "tn" (target), "samples_total", "step",
+//!                                "scan_t": [t, ..], "scan": [[range or null, ..], ..] } }],
+//!                                // scans: at most MAX_SCANS per flight, ranges to 0.1 m
 //!   "skipped": [{"index", "start", "reason"}] }
 //! ```
 //! Non-finite numbers become `null`.
 
-use crate::{BatchView, RunView, MAX_SAMPLES};
-use mavguide_core::{State, Vec2};
+use crate::{BatchView, RunView, MAX_SAMPLES, MAX_SCANS};
+use mavguide_core::{ScanGeometry, StateLabel, Vec2};
 use mavguide_experiments::RunRecord;
-use mavguide_sim::{Collision, FlightResult, Sample, TargetTrack, TransitionRecord};
+use mavguide_sim::{Collision, FlightResult, Sample, ScanLog, TargetTrack, TransitionRecord};
 use mavguide_world::{Bounds, World};
 use serde_json::{json, Map, Value};
-
-const STATES: [State; 5] = [
-    State::Straight,
-    State::TargetHold,
-    State::MaxTurn,
-    State::HoldAlongObs,
-    State::HeadToCorner,
-];
 
 fn round(x: f64, digits: i32) -> Value {
     if !x.is_finite() {
@@ -76,24 +71,57 @@ pub fn decimation_indices(samples: &[Sample], max: usize) -> Vec<usize> {
     keep
 }
 
-fn trace(samples: &[Sample]) -> Value {
+fn trace(samples: &[Sample], scans: Option<&ScanLog>) -> Value {
     let keep = decimation_indices(samples, MAX_SAMPLES);
     let col = |f: &dyn Fn(&Sample) -> Value| -> Value {
         Value::Array(keep.iter().map(|&i| f(&samples[i])).collect())
+    };
+    let (scan_t, scan) = match scans {
+        Some(log) => {
+            let every = samples.len().div_ceil(MAX_SCANS.max(1)).max(1);
+            let picked: Vec<usize> = (0..samples.len()).step_by(every).collect();
+            (
+                Value::Array(picked.iter().map(|&i| round(samples[i].t_s, 6)).collect()),
+                Value::Array(
+                    picked
+                        .iter()
+                        .map(|&i| {
+                            Value::Array(
+                                log.at(i).iter().map(|&r| round(f64::from(r), 1)).collect(),
+                            )
+                        })
+                        .collect(),
+                ),
+            )
+        }
+        None => (Value::Null, Value::Null),
     };
     json!({
         "t": col(&|s| round(s.t_s, 6)),
         "e": col(&|s| mm(s.position.east)),
         "n": col(&|s| mm(s.position.north)),
         "h": col(&|s| round(s.heading.degrees(), 2)),
-        "y": col(&|s| round(s.yaw_rate_cmd.deg_per_s(), 2)),
+        "y": col(&|s| round(s.yaw_rate_cmd.rps(), 3)),
         "s": col(&|s| json!(s.state.number)),
         "p": col(&|s| json!(s.processing.map_or(-1, |id| i64::from(id.0)))),
         "te": col(&|s| mm(s.target.east)),
         "tn": col(&|s| mm(s.target.north)),
         "samples_total": samples.len(),
         "step": samples.len().div_ceil(MAX_SAMPLES.max(1)).max(1),
+        "scan_t": scan_t,
+        "scan": scan,
     })
+}
+
+fn scan_geometry(g: Option<ScanGeometry>) -> Value {
+    match g {
+        None => Value::Null,
+        Some(g) => json!({
+            "fov_deg": round(g.fov.degrees(), 6),
+            "rays": g.rays,
+            "range_m": round(g.range_m, 3),
+        }),
+    }
 }
 
 fn collision(c: &Option<Collision>) -> Value {
@@ -133,7 +161,12 @@ fn extend(b: &mut Option<Bounds>, points: impl IntoIterator<Item = Vec2>) {
     *b = Bounds::of_points(all.collect::<Vec<_>>());
 }
 
-fn world_data(world: &World, m: &mut Map<String, Value>, bounds: &mut Option<Bounds>) {
+fn world_data(
+    world: &World,
+    states: &[StateLabel],
+    m: &mut Map<String, Value>,
+    bounds: &mut Option<Bounds>,
+) {
     let mut buildings = Vec::new();
     for (_, rings) in world.footprints() {
         buildings.push(Value::Array(
@@ -152,10 +185,16 @@ fn world_data(world: &World, m: &mut Map<String, Value>, bounds: &mut Option<Bou
     extend(bounds, world.obstacles().iter().flat_map(|o| [o.a, o.b]));
     m.insert("buildings".into(), Value::Array(buildings));
     m.insert("walls".into(), Value::Array(walls));
-    m.insert(
-        "states".into(),
-        json!(STATES.iter().map(|s| s.name()).collect::<Vec<_>>()),
-    );
+    // By number: a state's name at its number (a gap, if any, stays empty).
+    let mut names = vec![Value::String(String::new()); states.len()];
+    for s in states {
+        let i = usize::from(s.number);
+        if i >= names.len() {
+            names.resize(i + 1, Value::String(String::new()));
+        }
+        names[i] = json!(s.name);
+    }
+    m.insert("states".into(), Value::Array(names));
 }
 
 fn finish(
@@ -200,7 +239,7 @@ pub(crate) fn run_data(world: &World, run: &RunView) -> Map<String, Value> {
     let r = run.result;
     let mut m = Map::new();
     let mut bounds = None;
-    world_data(world, &mut m, &mut bounds);
+    world_data(world, r.states, &mut m, &mut bounds);
     let first = r.trajectory.first();
     let start = first
         .map(|s| s.position)
@@ -236,9 +275,13 @@ pub(crate) fn run_data(world: &World, run: &RunView) -> Map<String, Value> {
         rm.insert("trace".into(), Value::Null);
     } else {
         rm.insert("path".into(), json!([]));
-        rm.insert("trace".into(), trace(&r.trajectory));
+        rm.insert("trace".into(), trace(&r.trajectory, r.scans.as_ref()));
     }
     m.insert("sensor_range_m".into(), round(run.sensor_range_m, 3));
+    m.insert(
+        "scan".into(),
+        scan_geometry(r.scans.as_ref().map(|s| s.geometry)),
+    );
     m.insert(
         "target_track".into(),
         match run.target {
@@ -255,7 +298,7 @@ pub(crate) fn run_data(world: &World, run: &RunView) -> Map<String, Value> {
     finish("run", &run.title, m, bounds)
 }
 
-fn record(rec: &RunRecord, samples: Option<&[Sample]>) -> Value {
+fn record(rec: &RunRecord, samples: Option<(&[Sample], Option<&ScanLog>)>) -> Value {
     let mut rm = Map::new();
     rm.insert("index".into(), json!(rec.index));
     rm.insert("start".into(), point(rec.start.position));
@@ -274,9 +317,9 @@ fn record(rec: &RunRecord, samples: Option<&[Sample]>) -> Value {
     rm.insert("transition_count".into(), json!(rec.transitions));
     rm.insert("transitions".into(), json!([]));
     match samples {
-        Some(s) if !s.is_empty() => {
+        Some((s, scans)) if !s.is_empty() => {
             rm.insert("path".into(), json!([]));
-            rm.insert("trace".into(), trace(s));
+            rm.insert("trace".into(), trace(s, scans));
         }
         _ => {
             rm.insert(
@@ -293,21 +336,24 @@ fn record(rec: &RunRecord, samples: Option<&[Sample]>) -> Value {
 pub(crate) fn batch_data(world: &World, view: &BatchView) -> Map<String, Value> {
     let mut m = Map::new();
     let mut bounds = None;
-    world_data(world, &mut m, &mut bounds);
+    world_data(world, view.states, &mut m, &mut bounds);
     let mut runs = Vec::with_capacity(view.batch.runs.len());
+    let mut geometry = None;
     for rec in &view.batch.runs {
         let samples = view
             .trajectories
             .iter()
             .find(|t| t.run == rec.index)
-            .map(|t| t.samples);
+            .map(|t| (t.samples, t.scans));
         extend(&mut bounds, rec.path.iter().copied());
         extend(&mut bounds, [rec.start.position, rec.target]);
-        if let Some(s) = samples {
+        if let Some((s, scans)) = samples {
             extend(&mut bounds, s.iter().map(|s| s.position));
+            geometry = geometry.or(scans.map(|l| l.geometry));
         }
         runs.push(record(rec, samples));
     }
+    m.insert("scan".into(), scan_geometry(geometry));
     let skipped: Vec<Value> = view
         .batch
         .skipped

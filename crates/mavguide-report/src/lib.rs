@@ -8,9 +8,9 @@
 //!
 //! The viewer draws the map as SVG (east right, north up, equal aspect; drag to pan, wheel or the
 //! +/- buttons to zoom). For a flight with a recorded trajectory it adds a time slider and a
-//! play button that move the aircraft along its path and show the guidance state, the two sensor
-//! rays (direct path along the heading, line of sight toward the target) and the wall being
-//! processed. For a batch it adds a sortable table of runs; clicking a row (or a path on the map)
+//! play button that move the aircraft along its path and show the guidance state, the sensor's
+//! rays (the thesis's two: direct path along the heading, line of sight toward the target; or a
+//! scan's fan, each ray to its return) and the wall being processed. For a batch it adds a sortable table of runs; clicking a row (or a path on the map)
 //! shows that run.
 //!
 //! Long trajectories are decimated to about [`MAX_SAMPLES`] samples, always keeping the samples
@@ -18,7 +18,8 @@
 //! right.
 //!
 //! Stable element ids for scripts and tests: `#map`, `#trajectory`, `#aircraft`, `#state`,
-//! `#time`, `#slider`, `#play`, `#runs`, `#ray-path`, `#ray-los`, `#processing`, `#details`;
+//! `#time`, `#slider`, `#play`, `#runs`, `#ray-path`, `#ray-los`, `#scan-rays`, `#processing`,
+//! `#details`;
 //! building outlines have the class `building`, walls `wall`, batch paths `run-path`.
 
 #![deny(missing_docs)]
@@ -27,7 +28,7 @@ mod data;
 mod html;
 
 use mavguide_experiments::BatchResult;
-use mavguide_sim::{FlightResult, Sample, TargetTrack};
+use mavguide_sim::{FlightResult, Sample, ScanLog, TargetTrack};
 use mavguide_world::World;
 
 pub use data::decimation_indices;
@@ -35,6 +36,10 @@ pub use data::decimation_indices;
 /// Trajectories longer than this many samples are decimated (every k-th sample, plus the
 /// samples around state changes).
 pub const MAX_SAMPLES: usize = 20_000;
+
+/// At most this many scans of a flight are embedded (evenly spread), for the scan rays the
+/// time slider shows.
+pub const MAX_SCANS: usize = 1500;
 
 /// A batch report embeds full trajectories (for its time slider) of the first run and of at
 /// most this many failed runs: more would make the page heavy.
@@ -64,6 +69,8 @@ pub struct RunTrajectory<'a> {
     pub run: usize,
     /// Its recorded samples.
     pub samples: &'a [Sample],
+    /// Its scans, if it flew a scan sensor.
+    pub scans: Option<&'a ScanLog>,
 }
 
 /// A batch of runs to report.
@@ -78,16 +85,20 @@ pub struct BatchView<'a> {
     /// Full trajectories for some runs (any number, possibly none). Runs without one are shown
     /// by their decimated `path`, statically.
     pub trajectories: Vec<RunTrajectory<'a>>,
+    /// The guidance's states.
+    pub states: &'static [mavguide_core::StateLabel],
 }
 
 impl<'a> BatchView<'a> {
-    /// A view of `batch` titled `title`, with the thesis's 20 m sensors and no full trajectories.
+    /// A view of `batch` titled `title`, with the thesis's 20 m sensors and states and no full
+    /// trajectories.
     pub fn new(batch: &'a BatchResult, title: impl Into<String>) -> Self {
         Self {
             batch,
             title: title.into(),
             sensor_range_m: mavguide_core::RaySensorSpec::default().range_m,
             trajectories: Vec::new(),
+            states: &mavguide_core::THESIS_STATES,
         }
     }
 }

@@ -5,9 +5,10 @@
 
   var NS = 'http://www.w3.org/2000/svg';
   var D = JSON.parse(document.getElementById('report-data').textContent);
-  var STATE_COLORS = ['#64748b', '#16a34a', '#dc2626', '#2563eb', '#9333ea'];
-  var OUTCOMES = ['reached', 'collided', 'timeout'];
-  var OUTCOME_COLORS = { reached: '#0f9d58', collided: '#d93025', timeout: '#e37400' };
+  var STATE_COLORS = ['#64748b', '#16a34a', '#dc2626', '#2563eb', '#9333ea', '#0891b2', '#ca8a04'];
+  var OUTCOMES = ['reached', 'collided', 'timeout', 'infeasible'];
+  var OUTCOME_COLORS = { reached: '#0f9d58', collided: '#d93025', timeout: '#e37400', infeasible: '#9ca3af' };
+  var SCAN = D.scan || null;
   var BATCH = D.kind === 'batch';
 
   var $ = function (id) { return document.getElementById(id); };
@@ -59,6 +60,9 @@
   var range = el('circle', { id: 'range', r: 1, 'class': 'hidden' }, gWorld);
   var rayPath = el('line', { id: 'ray-path', 'class': 'hidden' }, gWorld);
   var rayLos = el('line', { id: 'ray-los', 'class': 'hidden' }, gWorld);
+  // A scan: each ray to its return (solid), or to the range where it returned nothing (faint).
+  var scanMiss = el('path', { id: 'scan-misses', 'class': 'hidden', d: '' }, gWorld);
+  var scanHit = el('path', { id: 'scan-rays', 'class': 'hidden', d: '' }, gWorld);
   var gMarkers = el('g', { id: 'markers' }, gWorld);
 
   // Markers keep their size on screen: each is drawn in pixels and scaled by the zoom.
@@ -201,8 +205,13 @@
       var r = D.runs[0];
       line('<span class="sw" style="border-color:#1d4ed8"></span>flown so far');
       line('<span class="sw" style="border-color:#94a3b8"></span>whole path');
-      line('<span class="sw" style="border-color:#dc2626"></span>direct-path sensor');
-      line('<span class="sw" style="border-color:#16a34a;border-top-style:dashed"></span>line-of-sight sensor');
+      if (SCAN) {
+        line('<span class="sw" style="border-color:#dc2626"></span>scan rays to their returns (' +
+          SCAN.rays + ' over ' + short(SCAN.fov_deg) + '\u00b0, ' + short(SCAN.range_m) + ' m)');
+      } else {
+        line('<span class="sw" style="border-color:#dc2626"></span>direct-path sensor');
+        line('<span class="sw" style="border-color:#16a34a;border-top-style:dashed"></span>line-of-sight sensor');
+      }
       line('<span class="sw" style="border-color:#f59e0b;border-top-width:5px"></span>wall being processed');
       var ob = h('span', { 'class': 'badge ' + r.outcome }, r.outcome);
       sm.appendChild(ob);
@@ -323,7 +332,7 @@
   function showRun(r) {
     pause();
     cur = null;
-    [flown, range, rayPath, rayLos, processing, trackLine].forEach(function (e) { show(e, false); });
+    [flown, range, rayPath, rayLos, scanHit, scanMiss, processing, trackLine].forEach(function (e) { show(e, false); });
     markers.forEach(function (m) { show(m.g, false); });
     stateEl.textContent = '\u2014';
     stateEl.style.background = '';
@@ -358,7 +367,8 @@
       setPlayerEnabled(true, '');
       timeline(tr, tmax);
       show(flown, true);
-      show(range, true);
+      // A scan draws its own reach (the faint rays); the circle is the two rays' range.
+      show(range, !SCAN);
       details(r);
       setTime(0);
     } else {
@@ -383,6 +393,24 @@
     return lo;
   }
 
+  // The scan at or before time t, drawn from the aircraft at (e, n) with heading hr (rad).
+  function drawScan(tr, t, e, n, hr) {
+    if (!SCAN || !tr.scan || !tr.scan.length) { show(scanHit, false); show(scanMiss, false); return; }
+    var ts = tr.scan_t, lo = 0, hi = ts.length - 1;
+    while (lo < hi) { var mid = (lo + hi + 1) >> 1; if (ts[mid] <= t) lo = mid; else hi = mid - 1; }
+    var r = tr.scan[lo], k = r.length, fov = SCAN.fov_deg * Math.PI / 180;
+    var full = SCAN.fov_deg >= 360 - 1e-6, step = k < 2 ? 0 : fov / (full ? k : k - 1);
+    var hits = [], misses = [];
+    for (var i = 0; i < k; i++) {
+      var b = hr + (k < 2 ? 0 : -fov / 2 + step * i), se = Math.sin(b), ce = Math.cos(b);
+      var hit = num(r[i]), L = hit ? r[i] : SCAN.range_m;
+      (hit ? hits : misses).push('M' + e + ',' + (-n) + 'L' + (e + L * se) + ',' + (-(n + L * ce)));
+    }
+    scanHit.setAttribute('d', hits.join('')); scanMiss.setAttribute('d', misses.join(''));
+    scanHit.setAttribute('data-returns', hits.length);
+    show(scanHit, true); show(scanMiss, true);
+  }
+
   function setTime(t, fromSlider) {
     if (!cur) return;
     var tr = cur.trace, R = D.sensor_range_m || 0;
@@ -405,7 +433,8 @@
     var de = te - e, dn = tn - n, dist = Math.sqrt(de * de + dn * dn), L = Math.min(R, dist), k = dist > 0 ? L / dist : 0;
     rayLos.setAttribute('x1', e); rayLos.setAttribute('y1', -n);
     rayLos.setAttribute('x2', e + k * de); rayLos.setAttribute('y2', -(n + k * dn));
-    show(rayPath, R > 0); show(rayLos, R > 0);
+    show(rayPath, R > 0 && !SCAN); show(rayLos, R > 0 && !SCAN);
+    drawScan(tr, t, e, n, hr);
     var p = tr.p[i];
     if (p >= 0 && D.walls[p]) {
       var w = D.walls[p];
@@ -419,7 +448,7 @@
     stateEl.textContent = D.states[s];
     stateEl.style.background = STATE_COLORS[s];
     stateEl.setAttribute('data-number', s);
-    $('state-detail').textContent = 'heading ' + hd.toFixed(1) + '\u00b0 \u00b7 yaw cmd ' + fmt(tr.y[i], 1) + '\u00b0/s' +
+    $('state-detail').textContent = 'heading ' + hd.toFixed(1) + '\u00b0 \u00b7 yaw cmd ' + fmt(tr.y[i], 2) + ' rad/s' +
       (p >= 0 ? ' \u00b7 wall ' + p : '') + ' \u00b7 target ' + dist.toFixed(1) + ' m';
     timeEl.textContent = 't = ' + t.toFixed(2) + ' s / ' + cur.tmax.toFixed(1) + ' s';
     if (!fromSlider) slider.value = t;

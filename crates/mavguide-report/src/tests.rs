@@ -264,6 +264,7 @@ fn batch_report_has_one_row_per_run() {
     view.trajectories.push(RunTrajectory {
         run: rec.index,
         samples: &flown.trajectory,
+        scans: flown.scans.as_ref(),
     });
     let html = batch_report(&world, &view);
     let data = embedded_data(&html).unwrap();
@@ -299,4 +300,40 @@ fn batch_report_has_one_row_per_run() {
         data["skipped"].as_array().unwrap().len(),
         batch.skipped.len()
     );
+}
+
+/// An enhanced flight's report names its own states and embeds its scans, a fan of rays per
+/// scan with a range (or null, no return) for each.
+#[test]
+fn an_enhanced_flight_embeds_its_states_and_scans() {
+    let (world, mut scenario) = example();
+    scenario.guidance = mavguide_scenario::GuidanceConfig::Enhanced(Default::default());
+    scenario.sensor = mavguide_sensors::SensorConfig::Scan(mavguide_sensors::DEFAULT_SCAN);
+    let result = fly(&world, &scenario).unwrap();
+    let html = run_html(&world, &scenario, &result, "enhanced");
+    let data = embedded_data(&html).unwrap();
+    assert_eq!(
+        data["states"],
+        serde_json::json!(["FOLLOW", "AVOID", "ESCAPE"])
+    );
+    assert_eq!(data["scan"]["rays"], 49);
+    assert_eq!(data["scan"]["fov_deg"], 240.0);
+    let trace = &data["runs"][0]["trace"];
+    let scans = trace["scan"].as_array().unwrap();
+    assert_eq!(scans.len(), trace["scan_t"].as_array().unwrap().len());
+    assert!(
+        scans.len() <= MAX_SCANS && scans.len() > 100,
+        "{}",
+        scans.len()
+    );
+    assert!(scans.iter().all(|s| s.as_array().unwrap().len() == 49));
+    // The building is seen: some returns are numbers, the rest nulls.
+    assert!(scans
+        .iter()
+        .flat_map(|s| s.as_array().unwrap())
+        .any(Value::is_number));
+    assert!(scans
+        .iter()
+        .flat_map(|s| s.as_array().unwrap())
+        .any(Value::is_null));
 }

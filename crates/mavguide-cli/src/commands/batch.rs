@@ -176,11 +176,13 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
             format!("mavguide batch: {}", map_path.display()),
         );
         view.sensor_range_m = template.sensor.range_m();
+        view.states = template.guidance.mode().states();
         view.trajectories = flown
             .iter()
             .map(|(i, f)| mavguide_report::RunTrajectory {
                 run: *i,
                 samples: &f.trajectory,
+                scans: f.scans.as_ref(),
             })
             .collect();
         write_file(path, mavguide_report::batch_report(world, &view).as_bytes())?;

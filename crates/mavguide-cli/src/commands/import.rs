@@ -12,8 +12,8 @@ pub(super) fn import(a: ImportArgs) -> Result<(), Failure> {
 fn osm(a: OsmArgs) -> Result<(), Failure> {
     let opts = map_options(&a.map_args)?;
     let (map, report) = mavguide_maps::load_osm(&a.input, &opts).map_err(input)?;
-    for w in &map.warnings {
-        eprintln!("warning: {}: {w}", a.input.display());
+    if !a.quiet {
+        super::print_warnings(&a.input, &map.warnings);
     }
     let mavguide_maps::Frame::Wgs84 {
         origin_lat_deg,

@@ -65,10 +65,61 @@ fn read_map(path: &Path, args: &MapArgs) -> Result<LoadedMap, Failure> {
     }
     let opts = map_options(args)?;
     let map = load_map(path, &opts).map_err(input)?;
-    for w in &map.warnings {
-        eprintln!("warning: {}: {w}", path.display());
-    }
+    print_warnings(path, &map.warnings);
     Ok(map)
+}
+
+/// How many warnings of one kind are printed before the rest are counted.
+const WARNINGS_PER_KIND: usize = 3;
+
+/// Prints `warnings` about `path` to stderr, grouped by kind (the text with its numbers left
+/// out): the first few of each kind, then how many more there were.
+fn print_warnings<W: std::fmt::Display>(path: &Path, warnings: &[W]) {
+    let kind = |text: &str| -> String {
+        text.chars()
+            .map(|c| {
+                if c.is_ascii_digit() || c == '.' {
+                    '#'
+                } else {
+                    c
+                }
+            })
+            .collect::<String>()
+            .split('#')
+            .filter(|p| !p.is_empty())
+            .collect::<Vec<_>>()
+            .join("#")
+    };
+    let texts: Vec<String> = warnings.iter().map(ToString::to_string).collect();
+    let mut kinds: Vec<(String, usize)> = Vec::new();
+    for t in &texts {
+        let k = kind(t);
+        let seen = match kinds.iter_mut().find(|(kk, _)| *kk == k) {
+            Some((_, n)) => {
+                *n += 1;
+                *n
+            }
+            None => {
+                kinds.push((k, 1));
+                1
+            }
+        };
+        if seen <= WARNINGS_PER_KIND {
+            eprintln!("warning: {}: {t}", path.display());
+        }
+    }
+    for (k, n) in kinds.iter().filter(|(_, n)| *n > WARNINGS_PER_KIND) {
+        let example = texts
+            .iter()
+            .find(|t| kind(t) == *k)
+            .expect("a text of the kind");
+        eprintln!(
+            "warning: {}: and {} more like \"{}\"",
+            path.display(),
+            n - WARNINGS_PER_KIND,
+            example
+        );
+    }
 }
 
 /// Flags that override the scenario file's fields, for `run` and `batch`.

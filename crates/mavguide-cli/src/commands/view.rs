@@ -134,7 +134,7 @@ fn load(
         .samples
         .first()
         .map_or(&[][..], |s| mavguide_scenario::states_of(s.state));
-    let result = FlightResult::from_recording(
+    let mut result = FlightResult::from_recording(
         &loaded.world,
         flight.samples,
         flight.transitions,
@@ -142,6 +142,21 @@ fn load(
         collision_radius,
         states,
     );
+    // A file holds no scans: a scan sensor's are taken again from the map at each sample (the
+    // same returns: the sensor is a pure function of the map and the pose).
+    if let Some(mavguide_sensors::SensorConfig::Scan(g)) = built.as_ref().map(|s| s.sensor) {
+        let sensor = mavguide_sensors::ScanSensor::new(&loaded.world, g);
+        let mut buf = vec![f64::INFINITY; g.rays as usize];
+        let mut ranges = Vec::with_capacity(result.trajectory.len() * buf.len());
+        for s in &result.trajectory {
+            sensor.scan_into(s.position, s.heading, &mut buf);
+            ranges.extend(buf.iter().map(|&r| r as f32));
+        }
+        result.scans = Some(mavguide_sim::ScanLog {
+            geometry: g,
+            ranges_m: ranges,
+        });
+    }
     let saved = Saved::Flight {
         result: Box::new(result),
         scenario: built,
@@ -303,12 +318,14 @@ pub(super) fn report(a: ReportArgs) -> Result<(), Failure> {
                 format!("mavguide batch: {}", a.input.display()),
             );
             view.sensor_range_m = template.sensor.range_m();
+            view.states = template.guidance.mode().states();
             view.trajectories = reflown
                 .flights
                 .iter()
                 .map(|(i, f)| mavguide_report::RunTrajectory {
                     run: *i,
                     samples: &f.trajectory,
+                    scans: f.scans.as_ref(),
                 })
                 .collect();
             return write_file(
