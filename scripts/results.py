@@ -192,8 +192,94 @@ def main():
                 w(f"| {name} | {vehicle} | {p['value']} | {p['reached']}/{p['runs']} | "
                   f"{p['collided']} | {p['timeout']} | {fmt(p['min_clearance_reached_m'])} |")
     w("")
+    enhanced_section(w, tmp, img, cities)
     (ROOT / "docs" / "results.md").write_text("\n".join(lines) + "\n")
     print(f"wrote {ROOT / 'docs' / 'results.md'}")
+
+
+ENHANCED_SEEDS = [1, 2, 3]
+
+
+def enhanced_section(w, tmp, img, cities):
+    """Enhanced guidance against thesis mode on the same runs: the generated cities (three
+    seeds each) and the shipped OpenStreetMap extract, both aircraft."""
+    maps = []
+    for preset in ["thesis-env1", "thesis-env2", "harvard-like"]:
+        for seed in ENHANCED_SEEDS:
+            path = cities[preset][0] if seed == SEED else tmp / f"{preset}-{seed}.geojson"
+            if seed != SEED:
+                mavguide("gen", "city", "--preset", preset, "--seed", seed, "-o", path)
+            maps.append((preset, seed, path))
+    osm = tmp / "helsinki-centre.geojson"
+    mavguide("import", "osm", ROOT / "examples" / "osm" / "helsinki-centre.osm.pbf", "-o", osm,
+             "--quiet")
+    maps.append(("helsinki-centre (OSM)", "-", osm))
+    w("## Beyond the thesis: enhanced guidance")
+    w("")
+    w("`guidance.mode = \"enhanced\"` ([enhanced-guidance.md](enhanced-guidance.md)) against thesis")
+    w("mode on the same runs: the perimeter protocol (a start every 25 m round the area, target")
+    w("opposite) over the generated cities, three seeds each, and over the shipped OpenStreetMap")
+    w("extract of central Helsinki (`mavguide import osm examples/osm/helsinki-centre.osm.pbf`;")
+    w("map data (c) OpenStreetMap contributors, ODbL), with both aircraft. Thesis mode flies its two")
+    w("20 m rays (15 m over the Harvard-like city, as the thesis did), enhanced mode its default")
+    w("scan (240 deg, 49 rays, 30 m). Time limits: 150 s on the 400 m maps, 400 s on the larger")
+    w("ones. The judge (`mavguide-judge`, [judge.md](judge.md)) flies no run whose start no")
+    w("manoeuvre of the aircraft can fly clear of the walls, or whose target no path reaches")
+    w("(`infeasible`); rates are over the feasible runs. SPL is Anderson et al.'s success weighted")
+    w("by path length, `S l / max(p, l)` averaged over feasible runs, `l` the shortest path keeping")
+    w("the 0.14 m collision radius; path ratio is flown over optimal length among runs that reached;")
+    w("reversals are changes of commanded turn direction per second (commands within 0.05 rad/s")
+    w("of zero count as straight), the chatter measure for both modes.")
+    w("")
+    w("| map | seed | aircraft | guidance | feasible / runs | reached | collided | timeout | success | SPL | path ratio median / p90 | reversals/s | closest approach m |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    pooled = {}
+    for name, seed, path in maps:
+        for vehicle in ["kinematic", "mav6dof"]:
+            for mode in ["thesis", "enhanced"]:
+                args = ["--vehicle", vehicle, "--guidance", mode]
+                big = name.startswith("harvard") or name.startswith("helsinki")
+                if big:
+                    args += ["--max-time", "400"]
+                if mode == "thesis" and name.startswith("harvard"):
+                    args += ["--range", "15"]
+                if mode == "enhanced" and seed in (SEED, "-") and (
+                        name == "thesis-env2" and vehicle == "mav6dof"
+                        or name.startswith("helsinki") and vehicle == "kinematic"):
+                    stem = "env2" if name == "thesis-env2" else "helsinki"
+                    args += ["--plot", img / f"enhanced-{stem}-{vehicle}.png"]
+                r = batch(path, *args)
+                kind = name.split(" ")[0]
+                acc = pooled.setdefault((kind, vehicle, mode), dict(runs=0, feasible=0, reached=0,
+                                                                    collided=0, timeout=0,
+                                                                    spl=0.0, rev=0.0))
+                acc["runs"] += r["runs"]
+                acc["feasible"] += r["feasible"]
+                acc["reached"] += r["reached"]
+                acc["collided"] += r["collided"]
+                acc["timeout"] += r["timeout"]
+                acc["spl"] += (r["spl"] or 0.0) * r["feasible"]
+                acc["rev"] += r["mean_turn_reversals_per_s"] * r["feasible"]
+                ratio = (f"{fmt(r['path_ratio_median'])} / {fmt(r['path_ratio_p90'])}"
+                         if r["path_ratio_median"] is not None else "-")
+                w(f"| {name} | {seed} | {vehicle} | {mode} | {r['feasible']} / {r['runs']} | "
+                  f"{r['reached']} | {r['collided']} | {r['timeout']} | "
+                  f"{100 * r['success_rate']:.1f} % | {fmt(r['spl'], 3)} | {ratio} | "
+                  f"{r['mean_turn_reversals_per_s']:.2f} | {fmt(r['min_clearance_m'])} |")
+    w("")
+    w("Pooled over the seeds (rates and SPL over all feasible runs of a kind of map):")
+    w("")
+    w("| maps | aircraft | guidance | feasible | collided | reached | SPL | reversals/s |")
+    w("|---|---|---|---|---|---|---|---|")
+    for (kind, vehicle, mode), a in pooled.items():
+        f = max(a["feasible"], 1)
+        w(f"| {kind} | {vehicle} | {mode} | {a['feasible']} / {a['runs']} | {a['collided']} | "
+          f"{100 * a['reached'] / f:.1f} % | {a['spl'] / f:.3f} | {a['rev'] / f:.2f} |")
+    w("")
+    w("![Enhanced guidance, all 64 runs over the generated environment 2, 6-DOF aircraft](img/enhanced-env2-mav6dof.png)")
+    w("")
+    w("![Enhanced guidance over central Helsinki, kinematic aircraft](img/enhanced-helsinki-kinematic.png)")
+    w("")
 
 
 if __name__ == "__main__":

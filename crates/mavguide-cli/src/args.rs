@@ -25,9 +25,9 @@ pub enum Command {
     Analyze(AnalyzeArgs),
     /// Generate maps.
     Gen(GenArgs),
-    /// Draw a flight (from `run --trajectory FILE.csv`) over its map, or its time series.
+    /// Draw a flight or a batch (a trajectory CSV, a run JSON or a runs CSV) over its map, or a flight's time series.
     Plot(PlotArgs),
-    /// Write an interactive HTML report of a flight (from `run --trajectory FILE.csv`).
+    /// Write an interactive HTML report of a flight or a batch (a trajectory CSV, a run JSON or a runs CSV).
     Report(ReportArgs),
     /// Convert maps from other formats.
     Import(ImportArgs),
