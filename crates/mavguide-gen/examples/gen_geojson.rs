@@ -8,6 +8,11 @@ fn main() {
     let city = generate_city(&preset.params(), seed).unwrap();
     print!(
         "{}",
-        mavguide_maps::write::to_geojson_local(&city.features, Some(city.properties()))
+        mavguide_maps::write::to_geojson_local(
+            &city.features,
+            Some(&mavguide_maps::write::MapInfo::generated(
+                city.seed, city.area
+            ))
+        )
     );
 }

@@ -82,21 +82,6 @@ pub struct City {
     pub seed: u64,
 }
 
-impl City {
-    /// GeoJSON collection properties for this city: `"generator"`, `"seed"` and `"area"`
-    /// (`[west, south, east, north]`, the batch area, larger than the walls' bounding box).
-    pub fn properties(&self) -> serde_json::Map<String, serde_json::Value> {
-        let mut m = serde_json::Map::new();
-        m.insert("generator".into(), "mavguide gen city".into());
-        m.insert("seed".into(), self.seed.into());
-        m.insert(
-            "area".into(),
-            serde_json::Value::Array(self.area.iter().map(|&x| x.into()).collect()),
-        );
-        m
-    }
-}
-
 /// Generates a city's buildings; see [`generate_city`] for the details kept alongside.
 pub fn generate(params: &CityParams, seed: u64) -> Result<Vec<MapFeature>, GenError> {
     generate_city(params, seed).map(|c| c.features)

@@ -37,8 +37,14 @@ fn same_seed_same_city_and_bytes_different_seed_different_city() {
         let a = generate_city(&p, 7).unwrap();
         let b = generate_city(&p, 7).unwrap();
         assert_eq!(a, b);
-        let ga = to_geojson_local(&a.features, Some(a.properties()));
-        let gb = to_geojson_local(&b.features, Some(b.properties()));
+        let ga = to_geojson_local(
+            &a.features,
+            Some(&mavguide_maps::write::MapInfo::generated(a.seed, a.area)),
+        );
+        let gb = to_geojson_local(
+            &b.features,
+            Some(&mavguide_maps::write::MapInfo::generated(b.seed, b.area)),
+        );
         assert_eq!(ga.as_bytes(), gb.as_bytes());
         let c = generate(&p, 8).unwrap();
         assert_ne!(a.features, c, "{preset}: seeds 7 and 8 gave the same city");
@@ -83,6 +89,7 @@ fn a_clear_border_inside_the_area() {
         let p = preset.params();
         let city = generate_city(&p, 1).unwrap();
         let [w, s, e, n] = city.area;
+        let city_area = city.area;
         assert_eq!((e - w, n - s), p.area_m);
         let b = build(city.features).bounds();
         let border = (b.min.east - w)
@@ -95,8 +102,15 @@ fn a_clear_border_inside_the_area() {
             border <= p.margin_m + p.block_size_m.1,
             "{preset}: {border}"
         );
-        let props = generate_city(&p, 1).unwrap().properties();
-        assert_eq!(props["area"], serde_json::json!([w, s, e, n]));
+        // The written map declares the area, and reading it back gives it.
+        let info = mavguide_maps::write::MapInfo::generated(1, city_area);
+        let text = to_geojson_local(&generate_city(&p, 1).unwrap().features, Some(&info));
+        let read = mavguide_maps::parse_geojson(&text, &Default::default()).unwrap();
+        let a = read.area.expect("declared area");
+        assert_eq!(
+            [a.min.east, a.min.north, a.max.east, a.max.north],
+            [w, s, e, n]
+        );
     }
 }
 
@@ -168,7 +182,12 @@ fn presets_have_the_expected_building_shapes() {
 #[test]
 fn geojson_round_trip_of_a_generated_city() {
     let city = generate_city(&Preset::ThesisEnv2.params(), 3).unwrap();
-    let text = to_geojson_local(&city.features, Some(city.properties()));
+    let text = to_geojson_local(
+        &city.features,
+        Some(&mavguide_maps::write::MapInfo::generated(
+            city.seed, city.area,
+        )),
+    );
     let loaded = parse_geojson(&text, &MapOptions::default()).unwrap();
     assert!(loaded.warnings.is_empty());
     let direct = build(city.features).stats();

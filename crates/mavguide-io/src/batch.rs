@@ -104,7 +104,7 @@ pub fn write_runs_csv(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), Inpu
     w.flush().map_err(io)
 }
 
-/// DESIGN.md's `batch --json` object.
+/// The `batch --json` object.
 #[derive(Debug, Clone, Serialize)]
 pub struct BatchReport {
     /// Runs flown.
@@ -347,4 +347,30 @@ pub fn read_runs_csv(path: &Path) -> Result<Vec<RunRow>, InputError> {
         return Err(bad(2, "no runs".into()));
     }
     Ok(rows)
+}
+
+/// `batch --sweep --json`: `{"sweep": {"param", "points": [...]}}`, one batch summary per value.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepReport {
+    /// The sweep.
+    pub sweep: SweepBody,
+}
+
+/// The body of a [`SweepReport`].
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepBody {
+    /// The parameter swept, by its dotted scenario name.
+    pub param: String,
+    /// One summary per value, in the order given.
+    pub points: Vec<SweepPoint>,
+}
+
+/// One value's batch summary, with the value as given.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepPoint {
+    /// The summary.
+    #[serde(flatten)]
+    pub report: BatchReport,
+    /// The value, as given on the command line.
+    pub value: String,
 }

@@ -4,6 +4,7 @@
 #![deny(missing_docs)]
 
 mod batch;
+mod check;
 mod csv;
 mod report;
 mod scenario;
@@ -11,12 +12,15 @@ mod trajectory;
 
 pub use batch::{
     is_runs_csv, read_runs_csv, write_runs_csv, BatchReport, BatchRows, FailureReport, RunRow,
-    SkippedReport, RUN_COLUMNS,
+    SkippedReport, SweepBody, SweepPoint, SweepReport, RUN_COLUMNS,
+};
+pub use check::{
+    to_json_pretty, CheckBounds, CheckFrame, CheckReport, NarrowestPassage, SegmentLengths,
 };
 pub use report::{read_run_json, CollisionReport, RunJsonFile, RunReport, TransitionReport};
 pub use scenario::{
-    GuidanceSpec, ScenarioBuild, ScenarioFile, ScenarioSource, SensorSpec, SimSpec, StartSpec,
-    TargetSpec, VehicleSpec,
+    read_aircraft_params, GuidanceSpec, ScenarioBuild, ScenarioFile, ScenarioSource, SensorSpec,
+    SimSpec, StartSpec, TargetSpec, VehicleSpec,
 };
 pub use trajectory::{
     read_trajectory_csv, write_trajectory_csv, TrajectoryFile, AIRCRAFT_COLUMNS, BASE_COLUMNS,

@@ -637,7 +637,7 @@ impl ScenarioFile {
                 }
                 let mut p = match &v.params {
                     None => MavParams::default(),
-                    Some(path) => read_mav_params(path)?,
+                    Some(path) => read_aircraft_params(path)?,
                 };
                 if let Some(speed) = v.speed_mps {
                     p.autopilot.speed_mps = speed;
@@ -754,7 +754,8 @@ impl ScenarioFile {
     }
 }
 
-fn read_mav_params(path: &Path) -> Result<MavParams, InputError> {
+/// Reads a 6-DOF aircraft parameter file (`[vehicle] params`, `analyze --params`).
+pub fn read_aircraft_params(path: &Path) -> Result<MavParams, InputError> {
     let text = std::fs::read_to_string(path).map_err(|source| InputError::Io {
         path: path.to_owned(),
         source,

@@ -7,70 +7,88 @@
 //! counter-clockwise and holes clockwise as RFC 7946 recommends), free-standing walls as
 //! `LineString`s. Each feature's `properties` are `{"feature": index, "part": part}` of the
 //! source part. Coordinates are rounded to the millimetre. The output is deterministic: the same
-//! input gives the same bytes (keys in a fixed order, one feature per line).
+//! input gives the same bytes (one feature per line).
 
+use geojson::{Feature, Geometry, GeometryValue, JsonObject, JsonValue, Position};
 use mavguide_core::Vec2;
 use mavguide_world::{MapFeature, MapGeometry};
-use serde_json::{Map, Value};
+use serde::Serialize;
 
-/// Writes `features` as a local-frame GeoJSON `FeatureCollection` (see the module docs).
-///
-/// `properties`, if given, is written as the collection's top-level `"mavguide"` foreign
-/// member (e.g. a generated city's `"area": [west, south, east, north]` and seed); its keys come
-/// out sorted.
-pub fn to_geojson_local(features: &[MapFeature], properties: Option<Map<String, Value>>) -> String {
+/// What a map file says about itself: the collection's `"mavguide"` member. Every field is
+/// optional; those not set are left out.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct MapInfo {
+    /// The batch area `[west, south, east, north]`, local metres (`batch` uses it as its
+    /// default area).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub area: Option<[f64; 4]>,
+    /// What made the map (e.g. `"mavguide gen city"`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub generator: Option<String>,
+    /// The WGS84 point the map was projected about, `[lat, lon]` degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub origin_lat_lon: Option<[f64; 2]>,
+    /// For maps imported from OpenStreetMap: the ways and relations behind each building, in
+    /// feature order.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub osm_sources: Option<Vec<Vec<String>>>,
+    /// The seed a generated map was made with.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// Where the data came from, with its attribution.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+}
+
+impl MapInfo {
+    /// A city `mavguide gen city` made with `seed` for the batch area `area`.
+    pub fn generated(seed: u64, area: [f64; 4]) -> Self {
+        MapInfo {
+            area: Some(area),
+            generator: Some("mavguide gen city".to_owned()),
+            seed: Some(seed),
+            ..MapInfo::default()
+        }
+    }
+}
+
+/// Writes `features` as a local-frame GeoJSON `FeatureCollection` (see the module docs), with
+/// `info`, if given, as its top-level `"mavguide"` member.
+pub fn to_geojson_local(features: &[MapFeature], info: Option<&MapInfo>) -> String {
     let mut out = String::from("{\"type\":\"FeatureCollection\",\"frame\":\"local\"");
-    if let Some(props) = properties {
+    if let Some(info) = info {
         out.push_str(",\"mavguide\":");
-        out.push_str(&Value::Object(props).to_string());
+        out.push_str(&serde_json::to_string(info).expect("a MapInfo always serialises"));
     }
     out.push_str(",\"features\":[");
     for (i, f) in features.iter().enumerate() {
         out.push_str(if i == 0 { "\n" } else { ",\n" });
-        let geometry = match &f.geometry {
-            MapGeometry::Polygon(rings) => {
-                let rings: Vec<Value> = rings
+        let shape = match &f.geometry {
+            MapGeometry::Polygon(rings) => GeometryValue::Polygon {
+                coordinates: rings
                     .iter()
                     .enumerate()
                     .map(|(r, ring)| ring_coords(ring, r == 0))
-                    .collect();
-                json_obj([
-                    ("type", Value::from("Polygon")),
-                    ("coordinates", Value::Array(rings)),
-                ])
-            }
-            MapGeometry::LineString(pts) => json_obj([
-                ("type", Value::from("LineString")),
-                (
-                    "coordinates",
-                    Value::Array(pts.iter().map(|&p| position(p)).collect()),
-                ),
-            ]),
+                    .collect(),
+            },
+            MapGeometry::LineString(pts) => GeometryValue::LineString {
+                coordinates: pts.iter().map(|&p| position(p)).collect(),
+            },
         };
-        let feature = json_obj([
-            ("type", Value::from("Feature")),
-            (
-                "properties",
-                json_obj([
-                    ("feature", Value::from(f.index)),
-                    ("part", Value::from(f.part)),
-                ]),
-            ),
-            ("geometry", geometry),
-        ]);
+        let mut properties = JsonObject::new();
+        properties.insert("feature".into(), JsonValue::from(f.index));
+        properties.insert("part".into(), JsonValue::from(f.part));
+        let feature = Feature {
+            bbox: None,
+            geometry: Some(Geometry::new(shape)),
+            id: None,
+            properties: Some(properties),
+            foreign_members: None,
+        };
         out.push_str(&feature.to_string());
     }
     out.push_str("\n]}\n");
     out
-}
-
-fn json_obj<const N: usize>(entries: [(&str, Value); N]) -> Value {
-    Value::Object(
-        entries
-            .into_iter()
-            .map(|(k, v)| (k.to_string(), v))
-            .collect(),
-    )
 }
 
 /// Rounds to the millimetre, without negative zero.
@@ -83,12 +101,12 @@ fn mm(x: f64) -> f64 {
     }
 }
 
-fn position(p: Vec2) -> Value {
-    Value::Array(vec![Value::from(mm(p.east)), Value::from(mm(p.north))])
+fn position(p: Vec2) -> Position {
+    Position::from([mm(p.east), mm(p.north)])
 }
 
 /// A ring's coordinates: rounded, closed, counter-clockwise when `outer`, else clockwise.
-fn ring_coords(ring: &[Vec2], outer: bool) -> Value {
+fn ring_coords(ring: &[Vec2], outer: bool) -> Vec<Position> {
     let mut pts: Vec<Vec2> = ring
         .iter()
         .map(|p| Vec2::new(mm(p.east), mm(p.north)))
@@ -104,7 +122,7 @@ fn ring_coords(ring: &[Vec2], outer: bool) -> Value {
     if let Some(&first) = pts.first() {
         pts.push(first);
     }
-    Value::Array(pts.into_iter().map(position).collect())
+    pts.into_iter().map(position).collect()
 }
 
 #[cfg(test)]
@@ -147,12 +165,11 @@ mod tests {
     #[test]
     fn round_trip_gives_the_same_obstacles() {
         let features = sample();
-        let mut props = Map::new();
-        props.insert(
-            "area".into(),
-            serde_json::json!([-50.0, -50.0, 100.0, 100.0]),
-        );
-        let text = to_geojson_local(&features, Some(props));
+        let info = MapInfo {
+            area: Some([-50.0, -50.0, 100.0, 100.0]),
+            ..MapInfo::default()
+        };
+        let text = to_geojson_local(&features, Some(&info));
         let loaded = parse_geojson(&text, &MapOptions::default()).unwrap();
         assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
         let (direct, _) =
@@ -188,7 +205,7 @@ mod tests {
     fn output_is_deterministic_closed_and_oriented() {
         let text = to_geojson_local(&sample(), None);
         assert_eq!(text, to_geojson_local(&sample(), None));
-        let v: Value = serde_json::from_str(&text).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(v["frame"], "local");
         let rings = v["features"][0]["geometry"]["coordinates"]
             .as_array()

@@ -88,7 +88,8 @@ pub struct StepReport {
     /// Airspeed at the end, m/s.
     pub final_airspeed_mps: f64,
     /// (t s, Euler heading rate ψ̇ rad/s, bank degrees, altitude m): every integration step for
-    /// the first 0.2 s, then every 10 ms.
+    /// the first 0.2 s, then every 10 ms. Not in the JSON (`analyze step --plot` draws it).
+    #[serde(skip)]
     pub series: Vec<(f64, f64, f64, f64)>,
 }
 
@@ -327,8 +328,24 @@ pub fn sustained_turn_rate(params: &MavParams, speed: f64, crit: &SustainCriteri
     lo
 }
 
+/// `analyze turn-capability --json`: one row per speed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TurnCapabilityReport {
+    /// The rows, in the order of the speeds asked for.
+    pub rows: Vec<TurnRow>,
+}
+
+/// `analyze modes --json`: the open-loop modes about level trim at a speed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModesReport {
+    /// The trim speed, m/s.
+    pub speed_mps: f64,
+    /// The modes.
+    pub modes: Vec<Mode>,
+}
+
 /// Turn capability at each speed: the thesis formula (Fig. 4.2.1, with the ½ of the dynamic
-/// pressure, spec section 9) and the sustained rate by the default [`SustainCriterion`].
+/// pressure) and the sustained rate by the default [`SustainCriterion`].
 pub fn turn_capability(params: &MavParams, speeds: &[f64]) -> Result<Vec<TurnRow>, Mav6DofError> {
     turn_capability_with(params, speeds, &SustainCriterion::default())
 }

@@ -416,7 +416,16 @@ fn non_negative(field: &'static str, value: f64) -> Result<(), ParamError> {
 impl MavParams {
     /// Reads a parameter set from TOML; missing fields keep the spec's values. Validates.
     pub fn from_toml_str(text: &str) -> Result<Self, ParamError> {
-        let p: MavParams = toml::from_str(text).map_err(|e| ParamError::Toml(e.to_string()))?;
+        // The message and where, never the offending line: the file may be anything.
+        let p: MavParams = toml::from_str(text).map_err(|e| {
+            let at = e.span().map_or(String::new(), |span| {
+                let before = text.get(..span.start).unwrap_or("");
+                let line = before.matches('\n').count() + 1;
+                let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+                format!(" at line {line}, column {col}")
+            });
+            ParamError::Toml(format!("{}{at}", e.message().trim_end()))
+        })?;
         p.validate()?;
         Ok(p)
     }
@@ -554,6 +563,11 @@ mod tests {
     #[test]
     fn toml_rejects_unknown_fields_and_keeps_defaults() {
         assert!(MavParams::from_toml_str("[mass]\nmas_kg = 1.0\n").is_err());
+        // A file that is not TOML at all: the error says where, and does not echo it.
+        let e = MavParams::from_toml_str("root:x:0:0:secret:/root:/bin/bash\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 1") && !e.contains("secret"), "{e}");
         let p = MavParams::from_toml_str("[integrator]\nstep_s = 0.0005\n").unwrap();
         assert_eq!(p.integrator.step_s, 0.0005);
         assert_eq!(p.aero, Aerodynamics::default());

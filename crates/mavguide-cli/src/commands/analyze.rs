@@ -9,10 +9,7 @@ fn aircraft_params(a: &AircraftArgs) -> Result<mavguide_mav6dof::MavParams, Fail
     match &a.params {
         None => Ok(mavguide_mav6dof::MavParams::default()),
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?;
-            mavguide_mav6dof::MavParams::from_toml_str(&text)
-                .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))
+            mavguide_io::read_aircraft_params(path).map_err(|e| Failure::Input(e.to_string()))
         }
     }
 }
@@ -48,9 +45,7 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
                 write_step_plot(path, &r)?;
             }
             if aircraft.json {
-                let mut v = serde_json::to_value(&r).expect("json");
-                v.as_object_mut().expect("object").remove("series");
-                print_json(&v);
+                print_json(&r);
             } else {
                 let ms =
                     |x: Option<f64>| x.map_or("never".to_owned(), |s| format!("{:.1} ms", s * 1e3));
@@ -92,7 +87,7 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
                 write_turn_plot(path, &rows)?;
             }
             if aircraft.json {
-                print_json(&serde_json::json!({ "rows": rows }));
+                print_json(&analysis::TurnCapabilityReport { rows });
             } else {
                 println!(
                     "turn capability (Figure 4.2.1; formula with the 1/2 of the dynamic pressure):"
@@ -117,7 +112,10 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
             let p = aircraft_params(&aircraft)?;
             let modes = analysis::modes(&p, speed).map_err(bad)?;
             if aircraft.json {
-                print_json(&serde_json::json!({ "speed_mps": speed, "modes": modes }));
+                print_json(&analysis::ModesReport {
+                    speed_mps: speed,
+                    modes,
+                });
             } else {
                 println!("open-loop modes about level trim at {speed:.2} m/s:");
                 for m in modes {

@@ -189,20 +189,23 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
     }
     let reports: Vec<BatchReport> = results.iter().map(BatchReport::new).collect();
     if a.json {
-        let v = match &sweep_param {
-            None => serde_json::to_value(&reports[0]).expect("json"),
-            Some(p) => serde_json::json!({
-                "sweep": {
-                    "param": p,
-                    "points": sweep_values.iter().zip(&reports).map(|(v, r)| {
-                        let mut o = serde_json::to_value(r).expect("json");
-                        o["value"] = serde_json::Value::String(v.clone().unwrap_or_default());
-                        o
-                    }).collect::<Vec<_>>(),
-                }
+        let text = match &sweep_param {
+            None => mavguide_io::to_json_pretty(&reports[0]),
+            Some(p) => mavguide_io::to_json_pretty(&mavguide_io::SweepReport {
+                sweep: mavguide_io::SweepBody {
+                    param: p.clone(),
+                    points: sweep_values
+                        .iter()
+                        .zip(&reports)
+                        .map(|(v, r)| mavguide_io::SweepPoint {
+                            report: r.clone(),
+                            value: v.clone().unwrap_or_default(),
+                        })
+                        .collect(),
+                },
             }),
         };
-        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+        println!("{text}");
     } else {
         print_batch_table(
             &map_path,

@@ -5,18 +5,28 @@ use crate::args::CheckArgs;
 use crate::Failure;
 use mavguide_maps::Frame;
 
-/// The least turn radius of the default kinematic aircraft, m: 10 m/s at its 2 rad/s limit.
-const MIN_TURN_RADIUS_M: f64 = 5.0;
+/// `n thing` or `n things`.
+fn count(n: usize, thing: &str) -> String {
+    if n == 1 {
+        format!("1 {thing}")
+    } else {
+        format!("{n} {thing}s")
+    }
+}
 
 pub(super) fn check(a: CheckArgs) -> Result<(), Failure> {
     let map = read_map(&a.map, &a.map_args)?;
     let s = map.world.stats();
     let passage = mavguide_world::narrowest_passage(&map.world);
-    let too_narrow = 2.0 * MIN_TURN_RADIUS_M;
+    // The least turn radius of the default aircraft (10 m/s at its 2 rad/s limit: 5 m).
+    let turn_radius_m = mavguide_vehicle::KinematicParams::default()
+        .turn_capability()
+        .min_turn_radius_m();
+    let too_narrow = 2.0 * turn_radius_m;
     if let Some(p) = &passage {
         if p.narrowest_m < too_narrow {
             eprintln!(
-                "warning: {}: features {} and {} are only {:.2} m apart near ({:.1}, {:.1}), narrower than the aircraft can turn in (2 x {MIN_TURN_RADIUS_M} m)",
+                "warning: {}: features {} and {} are only {:.2} m apart near ({:.1}, {:.1}), narrower than the aircraft can turn in (2 x {turn_radius_m} m)",
                 a.map.display(),
                 p.between.0,
                 p.between.1,
@@ -26,42 +36,50 @@ pub(super) fn check(a: CheckArgs) -> Result<(), Failure> {
             );
         }
     }
-    let passage_json = passage.as_ref().map(|p| {
-        serde_json::json!({
-            "width_m": p.narrowest_m,
-            "between": [p.between.0, p.between.1],
-            "at": [[p.at.0.east, p.at.0.north], [p.at.1.east, p.at.1.north]],
-            "narrower_than_turn_m": p.narrowest_m < too_narrow,
-        })
-    });
-    let frame = match map.frame {
-        Frame::Local => serde_json::json!({"kind": "local"}),
-        Frame::Wgs84 {
-            origin_lat_deg,
-            origin_lon_deg,
-        } => {
-            serde_json::json!({"kind": "wgs84", "origin_lat_deg": origin_lat_deg, "origin_lon_deg": origin_lon_deg})
-        }
-    };
     if a.json {
-        let v = serde_json::json!({
-            "map": a.map.display().to_string(),
-            "frame": frame,
-            "obstacles": s.obstacles,
-            "buildings": s.buildings,
-            "walls": s.walls,
-            "rings": s.rings,
-            "holes": s.holes,
-            "segment_length_m": {"min": s.min_segment_m, "mean": s.mean_segment_m, "max": s.max_segment_m},
-            "bounds": {"west": s.bounds.min.east, "south": s.bounds.min.north, "east": s.bounds.max.east, "north": s.bounds.max.north},
-            "inside_corners": s.inside_corners,
-            "outside_corners": s.outside_corners,
-            "skipped_geometries": map.skipped_geometries,
-            "narrowest_passage": passage_json,
-            "area": map.area.map(|b| [b.min.east, b.min.north, b.max.east, b.max.north]),
-            "warnings": map.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
-        });
-        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+        let report = mavguide_io::CheckReport {
+            map: a.map.display().to_string(),
+            frame: match map.frame {
+                Frame::Local => mavguide_io::CheckFrame::Local,
+                Frame::Wgs84 {
+                    origin_lat_deg,
+                    origin_lon_deg,
+                } => mavguide_io::CheckFrame::Wgs84 {
+                    origin_lat_deg,
+                    origin_lon_deg,
+                },
+            },
+            obstacles: s.obstacles,
+            buildings: s.buildings,
+            walls: s.walls,
+            rings: s.rings,
+            holes: s.holes,
+            segment_length_m: mavguide_io::SegmentLengths {
+                min: s.min_segment_m,
+                mean: s.mean_segment_m,
+                max: s.max_segment_m,
+            },
+            bounds: mavguide_io::CheckBounds {
+                west: s.bounds.min.east,
+                south: s.bounds.min.north,
+                east: s.bounds.max.east,
+                north: s.bounds.max.north,
+            },
+            inside_corners: s.inside_corners,
+            outside_corners: s.outside_corners,
+            skipped_geometries: map.skipped_geometries,
+            narrowest_passage: passage.as_ref().map(|p| mavguide_io::NarrowestPassage {
+                width_m: p.narrowest_m,
+                between: [p.between.0, p.between.1],
+                at: [[p.at.0.east, p.at.0.north], [p.at.1.east, p.at.1.north]],
+                narrower_than_turn_m: p.narrowest_m < too_narrow,
+            }),
+            area: map
+                .area
+                .map(|b| [b.min.east, b.min.north, b.max.east, b.max.north]),
+            warnings: map.warnings.iter().map(|w| w.to_string()).collect(),
+        };
+        println!("{}", mavguide_io::to_json_pretty(&report));
     } else {
         println!("map: {}", a.map.display());
         match map.frame {
@@ -74,8 +92,11 @@ pub(super) fn check(a: CheckArgs) -> Result<(), Failure> {
             ),
         }
         println!(
-            "obstacles: {} wall segments ({} buildings, {} free-standing walls, {} courtyards)",
-            s.obstacles, s.buildings, s.walls, s.holes
+            "obstacles: {} ({}, {}, {})",
+            count(s.obstacles, "wall segment"),
+            count(s.buildings, "building"),
+            count(s.walls, "free-standing wall"),
+            count(s.holes, "courtyard")
         );
         println!(
             "segment length: min {:.1} m, mean {:.1} m, max {:.1} m",

@@ -28,7 +28,12 @@ fn city(c: CityArgs) -> Result<(), Failure> {
         params.jitter_m = j;
     }
     let city = mavguide_gen::generate_city(&params, c.seed).map_err(input)?;
-    let text = mavguide_maps::write::to_geojson_local(&city.features, Some(city.properties()));
+    let text = mavguide_maps::write::to_geojson_local(
+        &city.features,
+        Some(&mavguide_maps::write::MapInfo::generated(
+            city.seed, city.area,
+        )),
+    );
     std::fs::write(&c.output, text)
         .map_err(|e| Failure::Other(format!("{}: {e}", c.output.display())))?;
     let (world, _) = mavguide_world::World::build(city.features.clone(), &Default::default())

@@ -33,32 +33,21 @@ fn osm(a: OsmArgs) -> Result<(), Failure> {
             geometry: mavguide_world::MapGeometry::Polygon(rings.to_vec()),
         })
         .collect();
-    let mut props = serde_json::Map::new();
-    props.insert(
-        "source".into(),
-        format!(
+    let info = mavguide_maps::write::MapInfo {
+        source: Some(format!(
             "{} (c) OpenStreetMap contributors, ODbL 1.0",
             a.input
                 .file_name()
                 .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
-        )
-        .into(),
-    );
-    props.insert(
-        "origin_lat_lon".into(),
-        serde_json::json!([origin_lat_deg, origin_lon_deg]),
-    );
-    if let Some(b) = map.area {
-        props.insert(
-            "area".into(),
-            serde_json::json!([b.min.east, b.min.north, b.max.east, b.max.north]),
-        );
-    }
-    props.insert(
-        "osm_sources".into(),
-        serde_json::to_value(&report.block_sources).expect("json"),
-    );
-    let text = mavguide_maps::write::to_geojson_local(&features, Some(props));
+        )),
+        origin_lat_lon: Some([origin_lat_deg, origin_lon_deg]),
+        area: map
+            .area
+            .map(|b| [b.min.east, b.min.north, b.max.east, b.max.north]),
+        osm_sources: Some(report.block_sources.clone()),
+        ..Default::default()
+    };
+    let text = mavguide_maps::write::to_geojson_local(&features, Some(&info));
     write_file(&a.output, text.as_bytes())?;
     let s = map.world.stats();
     eprintln!(

@@ -188,5 +188,5 @@ fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
 }
 
 fn print_json(v: &impl serde::Serialize) {
-    println!("{}", serde_json::to_string_pretty(v).expect("json"));
+    println!("{}", mavguide_io::to_json_pretty(v));
 }
