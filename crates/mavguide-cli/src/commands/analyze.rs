@@ -24,13 +24,13 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
             if aircraft.json {
                 print_json(&t);
             } else {
-                println!("level trim at {:.2} m/s:", t.speed_mps);
-                println!("  alpha     {:8.3} deg", t.alpha_deg);
-                println!("  elevator  {:8.3} deg", t.elevator_deg);
-                println!("  throttle  {:8.4}", t.throttle);
-                println!("  thrust    {:8.4} N", t.thrust_n);
-                println!("  CL        {:8.4}", t.cl);
-                println!("  CD        {:8.4}", t.cd);
+                outln!("level trim at {:.2} m/s:", t.speed_mps);
+                outln!("  alpha     {:8.3} deg", t.alpha_deg);
+                outln!("  elevator  {:8.3} deg", t.elevator_deg);
+                outln!("  throttle  {:8.4}", t.throttle);
+                outln!("  thrust    {:8.4} N", t.thrust_n);
+                outln!("  CL        {:8.4}", t.cl);
+                outln!("  CD        {:8.4}", t.cd);
             }
         }
         AnalyzeWhat::Step {
@@ -49,30 +49,31 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
             } else {
                 let ms =
                     |x: Option<f64>| x.map_or("never".to_owned(), |s| format!("{:.1} ms", s * 1e3));
-                println!(
+                outln!(
                     "heading-rate step to {:.3} rad/s from level trim:",
                     r.command_rps
                 );
-                println!("  rise to 90 % (heading rate) {}", ms(r.rise_time_90_s));
-                println!(
+                outln!("  rise to 90 % (heading rate) {}", ms(r.rise_time_90_s));
+                outln!(
                     "  rise to 90 % (body yaw rate) {}",
                     ms(r.yaw_rate_rise_time_90_s)
                 );
-                println!(
+                outln!(
                     "  rise to 90 % (course rate)  {}",
                     ms(r.course_rate_rise_time_90_s)
                 );
-                println!(
+                outln!(
                     "  overshoot                   {:.1} %",
                     100.0 * r.overshoot_frac
                 );
-                println!("  max bank                    {:.1} deg", r.max_bank_deg);
-                println!("  max rudder                  {:.1} deg", r.max_rudder_deg);
-                println!(
+                outln!("  max bank                    {:.1} deg", r.max_bank_deg);
+                outln!("  max rudder                  {:.1} deg", r.max_rudder_deg);
+                outln!(
                     "  altitude band               {:.2} to {:.2} m",
-                    r.altitude_min_m, r.altitude_max_m
+                    r.altitude_min_m,
+                    r.altitude_max_m
                 );
-                println!("  steady: heading rate {:.3} rad/s, bank {:.1} deg, alpha {:.2} deg, elevator {:.2} deg, airspeed {:.2} m/s",
+                outln!("  steady: heading rate {:.3} rad/s, bank {:.1} deg, alpha {:.2} deg, elevator {:.2} deg, airspeed {:.2} m/s",
                     r.final_heading_rate_rps, r.final_bank_deg, r.final_alpha_deg, r.final_elevator_deg, r.final_airspeed_mps);
             }
         }
@@ -89,15 +90,19 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
             if aircraft.json {
                 print_json(&analysis::TurnCapabilityReport { rows });
             } else {
-                println!(
+                outln!(
                     "turn capability (Figure 4.2.1; formula with the 1/2 of the dynamic pressure):"
                 );
-                println!(
+                outln!(
                     "{:>9} {:>12} {:>14} {:>12} {:>16}",
-                    "speed m/s", "n max", "max rate rad/s", "min radius m", "sustained rad/s"
+                    "speed m/s",
+                    "n max",
+                    "max rate rad/s",
+                    "min radius m",
+                    "sustained rad/s"
                 );
                 for r in rows {
-                    println!(
+                    outln!(
                         "{:>9.1} {:>12.2} {:>14.2} {:>12.2} {:>16.2}",
                         r.speed_mps,
                         r.load_factor_max,
@@ -117,9 +122,9 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
                     modes,
                 });
             } else {
-                println!("open-loop modes about level trim at {speed:.2} m/s:");
+                outln!("open-loop modes about level trim at {speed:.2} m/s:");
                 for m in modes {
-                    println!("  {:<16} {:>9.3} {:>+9.3}i", m.name, m.re, m.im);
+                    outln!("  {:<16} {:>9.3} {:>+9.3}i", m.name, m.re, m.im);
                 }
             }
         }

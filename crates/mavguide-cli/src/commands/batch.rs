@@ -1,5 +1,6 @@
 //! `mavguide batch`: the thesis's protocol, random pairs, sweeps.
 
+use super::outputs::{self, Kind, Output};
 use super::{apply_flags, input, read_map, write_file, write_picture};
 use crate::args::{BatchArgs, ProtocolArg};
 use crate::Failure;
@@ -80,6 +81,31 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
         templates.push(file.build(&label).map_err(input)?);
     }
     let map_path = templates[0].map.clone();
+    let mut inputs = vec![map_path.as_path()];
+    inputs.extend(a.scenario.as_deref());
+    outputs::check(
+        &inputs,
+        &[
+            a.out.as_deref().map(|p| Output {
+                path: p,
+                flag: "--out",
+                kind: Kind::File,
+            }),
+            a.plot.as_deref().map(|p| Output {
+                path: p,
+                flag: "--plot",
+                kind: Kind::Picture,
+            }),
+            a.report.as_deref().map(|p| Output {
+                path: p,
+                flag: "--report",
+                kind: Kind::File,
+            }),
+        ]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>(),
+    )?;
     let map = read_map(&map_path, &a.map_args)?;
     let world = &map.world;
     let area = match a.area {
@@ -205,7 +231,7 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
                 },
             }),
         };
-        println!("{text}");
+        outln!("{text}");
     } else {
         print_batch_table(
             &map_path,
@@ -248,7 +274,7 @@ fn print_batch_table(
     results: &[mavguide_experiments::BatchResult],
     reports: &[BatchReport],
 ) {
-    println!(
+    outln!(
         "batch over {}: area east {:.1}..{:.1} m, north {:.1}..{:.1} m; {} runs planned, {} skipped",
         map.display(),
         area.min.east,
@@ -259,14 +285,17 @@ fn print_batch_table(
         plan.skipped.len()
     );
     for k in &plan.skipped {
-        println!(
+        outln!(
             "  skipped start {} at ({:.1}, {:.1}): {}",
-            k.index, k.start.east, k.start.north, k.reason
+            k.index,
+            k.start.east,
+            k.start.north,
+            k.reason
         );
     }
-    println!();
+    outln!("");
     let param = sweep_param.as_deref().unwrap_or("");
-    println!(
+    outln!(
         "{:>12} {:>5} {:>5} {:>7} {:>8} {:>7} {:>17} {:>5} {:>9} {:>10} {:>6} {:>7} {:>8} {:>8}",
         if param.is_empty() { "" } else { "value" },
         "runs",
@@ -284,7 +313,7 @@ fn print_batch_table(
         "revers/s"
     );
     for (v, r) in sweep_values.iter().zip(reports) {
-        println!(
+        outln!(
             "{:>12} {:>5} {:>5} {:>7} {:>8} {:>7} {:>5.1}% ({:>4.1}-{:>5.1}) {:>5} {:>9} {:>10} {:>6} {:>7} {:>8.3} {:>8.3}",
             v.as_deref().unwrap_or(""),
             r.runs,
@@ -305,7 +334,7 @@ fn print_batch_table(
         );
     }
     if !param.is_empty() {
-        println!("(sweep over {param})");
+        outln!("(sweep over {param})");
     }
     for (v, b) in sweep_values.iter().zip(results) {
         let failures: Vec<_> = b
@@ -317,17 +346,17 @@ fn print_batch_table(
         if failures.is_empty() {
             continue;
         }
-        println!();
+        outln!("");
         match v {
-            Some(v) => println!("failures at {param} = {v}:"),
-            None => println!("failures:"),
+            Some(v) => outln!("failures at {param} = {v}:"),
+            None => outln!("failures:"),
         }
         for r in failures {
             let detail = match &r.infeasible {
                 Some(why) => format!("not flown: {why}"),
                 None => format!("after {:.1} s", r.time_s),
             };
-            println!(
+            outln!(
                 "  run {:>3}: ({:>7.1}, {:>7.1}) -> ({:>7.1}, {:>7.1})  {:<10} {:<22} {detail}",
                 r.index,
                 r.start.position.east,

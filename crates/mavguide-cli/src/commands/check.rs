@@ -25,7 +25,7 @@ pub(super) fn check(a: CheckArgs) -> Result<(), Failure> {
     let too_narrow = 2.0 * turn_radius_m;
     if let Some(p) = &passage {
         if p.narrowest_m < too_narrow {
-            eprintln!(
+            errln!(
                 "warning: {}: features {} and {} are only {:.2} m apart near ({:.1}, {:.1}), narrower than the aircraft can turn in (2 x {turn_radius_m} m)",
                 a.map.display(),
                 p.between.0,
@@ -79,30 +79,32 @@ pub(super) fn check(a: CheckArgs) -> Result<(), Failure> {
                 .map(|b| [b.min.east, b.min.north, b.max.east, b.max.north]),
             warnings: map.warnings.iter().map(|w| w.to_string()).collect(),
         };
-        println!("{}", mavguide_io::to_json_pretty(&report));
+        outln!("{}", mavguide_io::to_json_pretty(&report));
     } else {
-        println!("map: {}", a.map.display());
+        outln!("map: {}", a.map.display());
         match map.frame {
-            Frame::Local => println!("frame: local (east, north metres)"),
+            Frame::Local => outln!("frame: local (east, north metres)"),
             Frame::Wgs84 {
                 origin_lat_deg,
                 origin_lon_deg,
-            } => println!(
+            } => outln!(
                 "frame: WGS84, projected about lat {origin_lat_deg:.6}, lon {origin_lon_deg:.6}"
             ),
         }
-        println!(
+        outln!(
             "obstacles: {} ({}, {}, {})",
             count(s.obstacles, "wall segment"),
             count(s.buildings, "building"),
             count(s.walls, "free-standing wall"),
             count(s.holes, "courtyard")
         );
-        println!(
+        outln!(
             "segment length: min {:.1} m, mean {:.1} m, max {:.1} m",
-            s.min_segment_m, s.mean_segment_m, s.max_segment_m
+            s.min_segment_m,
+            s.mean_segment_m,
+            s.max_segment_m
         );
-        println!(
+        outln!(
             "bounding box: east {:.1} to {:.1} m, north {:.1} to {:.1} m ({:.1} x {:.1} m)",
             s.bounds.min.east,
             s.bounds.max.east,
@@ -111,24 +113,28 @@ pub(super) fn check(a: CheckArgs) -> Result<(), Failure> {
             s.bounds.max.east - s.bounds.min.east,
             s.bounds.max.north - s.bounds.min.north
         );
-        println!(
+        outln!(
             "corners: {} inside (< 120 deg free space), {} outside (> 240 deg)",
-            s.inside_corners, s.outside_corners
+            s.inside_corners,
+            s.outside_corners
         );
         match &passage {
-            Some(p) => println!(
+            Some(p) => outln!(
                 "narrowest passage between buildings: {:.2} m (features {} and {}, near ({:.1}, {:.1}))",
                 p.narrowest_m, p.between.0, p.between.1, p.at.0.east, p.at.0.north
             ),
-            None => println!("narrowest passage between buildings: none (fewer than two)"),
+            None => outln!("narrowest passage between buildings: none (fewer than two)"),
         }
         if let Some(b) = map.area {
-            println!(
+            outln!(
                 "declared area: east {:.1} to {:.1} m, north {:.1} to {:.1} m",
-                b.min.east, b.max.east, b.min.north, b.max.north
+                b.min.east,
+                b.max.east,
+                b.min.north,
+                b.max.north
             );
         }
-        println!("warnings: {}", map.warnings.len());
+        outln!("warnings: {}", map.warnings.len());
     }
     Ok(())
 }

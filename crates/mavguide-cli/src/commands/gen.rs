@@ -34,12 +34,11 @@ fn city(c: CityArgs) -> Result<(), Failure> {
             city.seed, city.area,
         )),
     );
-    std::fs::write(&c.output, text)
-        .map_err(|e| Failure::Other(format!("{}: {e}", c.output.display())))?;
+    super::write_file(&c.output, text.as_bytes())?;
     let (world, _) = mavguide_world::World::build(city.features.clone(), &Default::default())
         .map_err(|e| Failure::Other(format!("generated map is invalid: {e}")))?;
     let s = world.stats();
-    eprintln!(
+    errln!(
         "wrote {}: {} ({} buildings, {} wall segments, {:.1}/{:.1}/{:.1} m min/mean/max, seed {})",
         c.output.display(),
         preset.name(),

@@ -1,5 +1,6 @@
 //! `mavguide import osm`: OpenStreetMap buildings to a local-frame GeoJSON.
 
+use super::outputs::{self, Kind, Output};
 use super::{input, map_options, write_file};
 use crate::args::{ImportArgs, ImportWhat, OsmArgs};
 use crate::Failure;
@@ -10,6 +11,14 @@ pub(super) fn import(a: ImportArgs) -> Result<(), Failure> {
 }
 
 fn osm(a: OsmArgs) -> Result<(), Failure> {
+    outputs::check(
+        &[&a.input],
+        &[Output {
+            path: &a.output,
+            flag: "--output",
+            kind: Kind::File,
+        }],
+    )?;
     let opts = map_options(&a.map_args)?;
     let (map, report) = mavguide_maps::load_osm(&a.input, &opts).map_err(input)?;
     if !a.quiet {
@@ -50,7 +59,7 @@ fn osm(a: OsmArgs) -> Result<(), Failure> {
     let text = mavguide_maps::write::to_geojson_local(&features, Some(&info));
     write_file(&a.output, text.as_bytes())?;
     let s = map.world.stats();
-    eprintln!(
+    errln!(
         "wrote {}: {} buildings found, {} kept, merged into {} blocks ({} wall segments, {} courtyards); origin lat {:.6}, lon {:.6}",
         a.output.display(),
         report.buildings_found,

@@ -5,6 +5,7 @@ mod batch;
 mod check;
 mod gen;
 mod import;
+mod outputs;
 mod run;
 mod view;
 
@@ -105,7 +106,7 @@ fn print_warnings<W: std::fmt::Display>(path: &Path, warnings: &[W]) {
             }
         };
         if seen <= WARNINGS_PER_KIND {
-            eprintln!("warning: {}: {t}", path.display());
+            errln!("warning: {}: {t}", path.display());
         }
     }
     for (k, n) in kinds.iter().filter(|(_, n)| *n > WARNINGS_PER_KIND) {
@@ -113,7 +114,7 @@ fn print_warnings<W: std::fmt::Display>(path: &Path, warnings: &[W]) {
             .iter()
             .find(|t| kind(t) == *k)
             .expect("a text of the kind");
-        eprintln!(
+        errln!(
             "warning: {}: and {} more like \"{}\"",
             path.display(),
             n - WARNINGS_PER_KIND,
@@ -188,5 +189,5 @@ fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
 }
 
 fn print_json(v: &impl serde::Serialize) {
-    println!("{}", mavguide_io::to_json_pretty(v));
+    outln!("{}", mavguide_io::to_json_pretty(v));
 }

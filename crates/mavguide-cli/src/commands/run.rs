@@ -1,5 +1,6 @@
 //! `mavguide run`: one flight.
 
+use super::outputs::{self, Kind, Output};
 use super::{apply_flags, input, read_map, write_file, write_picture};
 use crate::args::RunArgs;
 use crate::Failure;
@@ -29,6 +30,31 @@ pub(super) fn run(a: RunArgs) -> Result<(), Failure> {
         .as_ref()
         .map_or_else(|| "command line".to_owned(), |p| p.display().to_string());
     let mut built = file.build(&origin).map_err(input)?;
+    let mut inputs = vec![built.map.as_path()];
+    inputs.extend(a.scenario.as_deref());
+    outputs::check(
+        &inputs,
+        &[
+            a.trajectory.as_deref().map(|p| Output {
+                path: p,
+                flag: "--trajectory",
+                kind: Kind::File,
+            }),
+            a.plot.as_deref().map(|p| Output {
+                path: p,
+                flag: "--plot",
+                kind: Kind::Picture,
+            }),
+            a.report.as_deref().map(|p| Output {
+                path: p,
+                flag: "--report",
+                kind: Kind::File,
+            }),
+        ]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>(),
+    )?;
     built.scenario.sim.record_trajectory =
         a.trajectory.is_some() || a.plot.is_some() || a.report.is_some();
     let map = read_map(&built.map, &a.map_args)?;
@@ -59,27 +85,30 @@ pub(super) fn run(a: RunArgs) -> Result<(), Failure> {
     }
     let report = RunReport::new(&result, Some(&built.resolved));
     if a.json {
-        println!("{}", report.to_json());
+        outln!("{}", report.to_json());
     } else {
-        println!("outcome: {} after {:.2} s", report.outcome, report.time_s);
-        println!("path length: {:.1} m", report.path_length_m);
-        println!(
+        outln!("outcome: {} after {:.2} s", report.outcome, report.time_s);
+        outln!("path length: {:.1} m", report.path_length_m);
+        outln!(
             "closest approach to a wall: {:.2} m",
             report.min_clearance_m
         );
-        println!(
+        outln!(
             "closest approach to the target: {:.2} m",
             report.min_target_distance_m
         );
         if let Some(c) = &report.collision {
-            println!(
+            outln!(
                 "collision: wall {} at ({:.2}, {:.2}), t = {:.2} s",
-                c.obstacle, c.east, c.north, c.t_s
+                c.obstacle,
+                c.east,
+                c.north,
+                c.t_s
             );
         }
-        println!("transitions:");
+        outln!("transitions:");
         for t in &report.transitions {
-            println!(
+            outln!(
                 "  {:>7.2} s  ({:>8.2}, {:>8.2})  {} -> {}",
                 t.t_s,
                 t.east,

@@ -5,6 +5,7 @@
 //! the map, the sensor and the settings come from there unless `--map` / `--scenario` say
 //! otherwise. Re-flown flights (a run JSON, a runs CSV) must reproduce what was recorded.
 
+use super::outputs::{self, Kind, Output};
 use super::{input, read_map, write_file, write_picture};
 use crate::args::{MapArgs, PictureArgs, PlotArgs, PlotKind, ReportArgs};
 use crate::Failure;
@@ -43,7 +44,7 @@ fn scenario_file(
         Some(p) => Some(ScenarioFile::read(p).map_err(input)?),
         None => {
             if recorded.is_none() {
-                eprintln!(
+                errln!(
                     "note: {}: records no scenario (written by an older mavguide?); using default settings",
                     input_path.display()
                 );
@@ -173,7 +174,7 @@ fn load_runs(
     let rows = mavguide_io::read_runs_csv(path).map_err(input)?;
     let first_sweep = rows[0].sweep.clone();
     if let Some((p, v)) = &first_sweep {
-        eprintln!(
+        errln!(
             "note: {}: a sweep over {p}; showing its first value, {v}",
             path.display()
         );
@@ -235,12 +236,17 @@ fn load_runs(
 
 pub(super) fn plot(a: PlotArgs) -> Result<(), Failure> {
     // Check the output before any work.
-    mavguide_plot::Format::from_path(&a.output).ok_or_else(|| {
-        Failure::Input(format!(
-            "{}: the picture must be .svg or .png",
-            a.output.display()
-        ))
-    })?;
+    let mut inputs = vec![a.input.as_path()];
+    inputs.extend(a.scenario.as_deref());
+    inputs.extend(a.map.as_deref());
+    outputs::check(
+        &inputs,
+        &[Output {
+            path: &a.output,
+            flag: "--output",
+            kind: Kind::Picture,
+        }],
+    )?;
     let (map, saved) = load(
         &a.input,
         a.scenario.as_deref(),
@@ -304,6 +310,17 @@ fn target_of(
 }
 
 pub(super) fn report(a: ReportArgs) -> Result<(), Failure> {
+    let mut inputs = vec![a.input.as_path()];
+    inputs.extend(a.scenario.as_deref());
+    inputs.extend(a.map.as_deref());
+    outputs::check(
+        &inputs,
+        &[Output {
+            path: &a.output,
+            flag: "--output",
+            kind: Kind::File,
+        }],
+    )?;
     let (map, saved) = load(
         &a.input,
         a.scenario.as_deref(),
