@@ -49,4 +49,4 @@ pub use observation::{closest_on_ray, Detection, Observation, RaySensorSpec, Sen
 pub use obstacle::{Corner, End, Obstacle, ObstacleId};
 pub use params::ThesisParams;
 pub use turn::{TurnCapability, TurnState};
-pub use units::{Angle, Heading, Vec2, YawRate};
+pub use units::{Angle, Heading, Num, Vec2, YawRate};

@@ -258,3 +258,35 @@ mod tests {
         assert!((p.east - 2.0).abs() < 1e-12 && p.north.abs() < 1e-12);
     }
 }
+
+/// A number for a message: as Rust prints it, unless it is huge or tiny, then in exponent form
+/// (`1e300`, not 301 digits).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Num(pub f64);
+
+impl core::fmt::Display for Num {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let a = libm::fabs(self.0);
+        if a.is_finite() && a != 0.0 && !(1e-4..1e9).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}
+
+#[cfg(test)]
+mod num_tests {
+    use super::Num;
+    extern crate std;
+    use std::format;
+
+    #[test]
+    fn huge_and_tiny_numbers_print_short() {
+        assert_eq!(format!("{}", Num(1e300)), "1e300");
+        assert_eq!(format!("{}", Num(-2.5e-300)), "-2.5e-300");
+        assert_eq!(format!("{}", Num(25.0)), "25");
+        assert_eq!(format!("{}", Num(0.5)), "0.5");
+        assert_eq!(format!("{}", Num(f64::NAN)), "NaN");
+    }
+}

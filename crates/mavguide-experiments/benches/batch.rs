@@ -19,7 +19,7 @@ fn main() {
         max: Vec2::new(city.area[2], city.area[3]),
     };
     let (world, _) = World::build(city.features, &BuildOptions::default()).expect("valid city");
-    let plan = perimeter(&world, area, 25.0, 1.0);
+    let plan = perimeter(&world, area, 25.0, 1.0).unwrap();
     let repeats: usize = std::env::var("MAVGUIDE_BENCH_REPEATS")
         .ok()
         .and_then(|s| s.parse().ok())

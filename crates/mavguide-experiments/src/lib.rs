@@ -13,7 +13,10 @@ mod refly;
 mod stats;
 
 pub use classify::{FailureClass, HEADING_AWAY_WINDOW_S, LOOP_MIN_INTERVAL_S};
-pub use plan::{perimeter, random_pairs, Plan, PlannedRun, Skipped};
+pub use plan::{
+    perimeter, random_pairs, Plan, PlanError, PlannedRun, Skipped, MAX_AREA_SIDE_M,
+    MAX_RANDOM_DRAWS, MAX_RUNS,
+};
 pub use refly::{first_and_failures, refly, RecordedRun, Reflown};
 pub use stats::{median, quantile, wilson_interval, Summary};
 
@@ -124,9 +127,12 @@ impl core::fmt::Display for BatchError {
 
 impl std::error::Error for BatchError {}
 
+/// The most worker threads a batch may ask for.
+pub const MAX_THREADS: usize = 1024;
+
 /// Flies every planned run of `plan` with `template`'s sensors, guidance, vehicle and sim
-/// settings, on `threads` worker threads (0 = rayon's default), calling `on_done` after each run
-/// (from any thread, in any order: for a progress bar only).
+/// settings, on `threads` worker threads (0 = rayon's default; at most [`MAX_THREADS`]),
+/// calling `on_done` after each run (from any thread, in any order: for a progress bar only).
 pub fn run_batch(
     world: &World,
     template: &Scenario,
@@ -134,6 +140,11 @@ pub fn run_batch(
     threads: usize,
     on_done: &(dyn Fn() + Sync),
 ) -> Result<BatchResult, BatchError> {
+    if threads > MAX_THREADS {
+        return Err(BatchError(format!(
+            "{threads} threads; at most {MAX_THREADS}"
+        )));
+    }
     let prepared = template
         .prepare()
         .map_err(|e| BatchError(format!("scenario: {e}")))?;

@@ -1,6 +1,6 @@
 //! Where the runs of a batch start and where they go.
 
-use mavguide_core::{Heading, Vec2};
+use mavguide_core::{Heading, Num, Vec2};
 use mavguide_vehicle::Pose;
 use mavguide_world::{Bounds, World};
 use rand::{Rng, SeedableRng};
@@ -37,6 +37,50 @@ pub struct Plan {
     pub skipped: Vec<Skipped>,
 }
 
+/// The most runs one batch may plan.
+pub const MAX_RUNS: usize = 100_000;
+
+/// The longest side a batch area may have, metres (a city, with room to spare).
+pub const MAX_AREA_SIDE_M: f64 = 100_000.0;
+
+/// The most start/target draws the random protocol makes for a whole batch (a pair that takes
+/// more than 10,000 is skipped; once this many are spent, the rest are).
+pub const MAX_RANDOM_DRAWS: usize = 10_000_000;
+
+/// A plan that cannot be made: an area or a count out of bounds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanError(pub String);
+
+impl core::fmt::Display for PlanError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for PlanError {}
+
+fn check_area(area: Bounds) -> Result<(), PlanError> {
+    let (w, h) = (
+        area.max.east - area.min.east,
+        area.max.north - area.min.north,
+    );
+    if !(w.is_finite() && h.is_finite() && w >= 0.0 && h >= 0.0) {
+        return Err(PlanError(format!(
+            "the batch area must be finite with west <= east and south <= north, got {} x {} m",
+            Num(w),
+            Num(h)
+        )));
+    }
+    if w > MAX_AREA_SIDE_M || h > MAX_AREA_SIDE_M {
+        return Err(PlanError(format!(
+            "the batch area is {} x {} m; at most {MAX_AREA_SIDE_M} m a side",
+            Num(w),
+            Num(h)
+        )));
+    }
+    Ok(())
+}
+
 /// Why `p` can't be a start or target: inside a building, or within `clearance_m` of a wall.
 fn blocked(world: &World, p: Vec2, clearance_m: f64) -> Option<String> {
     if let Some(f) = world.contains(p) {
@@ -54,13 +98,35 @@ fn blocked(world: &World, p: Vec2, clearance_m: f64) -> Option<String> {
 /// The thesis's protocol (section 5.1): starts every `spacing_m` along the edge of `area`,
 /// counter-clockwise from its south-west corner, each run's target the point opposite through
 /// the centre, initial heading toward the centre. Starts (or targets) inside a building or within
-/// `clearance_m` of a wall are skipped.
-pub fn perimeter(world: &World, area: Bounds, spacing_m: f64, clearance_m: f64) -> Plan {
+/// `clearance_m` of a wall are skipped. An area wider than [`MAX_AREA_SIDE_M`], or a spacing
+/// giving more than [`MAX_RUNS`] starts, is an error.
+pub fn perimeter(
+    world: &World,
+    area: Bounds,
+    spacing_m: f64,
+    clearance_m: f64,
+) -> Result<Plan, PlanError> {
+    check_area(area)?;
     let (w, s, e, n) = (area.min.east, area.min.north, area.max.east, area.max.north);
     let width = e - w;
     let height = n - s;
     let perimeter = 2.0 * (width + height);
-    let count = (perimeter / spacing_m).round().max(1.0) as usize;
+    if !(spacing_m.is_finite() && spacing_m > 0.0) {
+        return Err(PlanError(format!(
+            "the spacing must be a positive number of metres, got {}",
+            Num(spacing_m)
+        )));
+    }
+    let count = (perimeter / spacing_m).round().max(1.0);
+    if count > MAX_RUNS as f64 {
+        return Err(PlanError(format!(
+            "a start every {} m round a {} m edge is {} runs; at most {MAX_RUNS}",
+            Num(spacing_m),
+            Num(perimeter.round()),
+            Num(count)
+        )));
+    }
+    let count = count as usize;
     let center = Vec2::new((w + e) / 2.0, (s + n) / 2.0);
     let mut plan = Plan::default();
     for index in 0..count {
@@ -79,7 +145,7 @@ pub fn perimeter(world: &World, area: Bounds, spacing_m: f64, clearance_m: f64) 
         let target = center + (center - p);
         push(world, &mut plan, index, p, target, clearance_m);
     }
-    plan
+    Ok(plan)
 }
 
 fn push(world: &World, plan: &mut Plan, index: usize, start: Vec2, target: Vec2, clearance_m: f64) {
@@ -115,7 +181,9 @@ fn push(world: &World, plan: &mut Plan, index: usize, start: Vec2, target: Vec2,
 /// `runs` random start/target pairs in the free space of `area`, at least `min_distance_m`
 /// apart, each clear of every wall by `clearance_m`; initial heading toward the target. Seeded
 /// with ChaCha8, so the same seed gives the same pairs on every platform. Gives up on a pair
-/// after 10,000 draws and reports it skipped.
+/// after 10,000 draws and reports it skipped (and on all that are left once
+/// [`MAX_RANDOM_DRAWS`] are spent). More than [`MAX_RUNS`] runs, or an area wider than
+/// [`MAX_AREA_SIDE_M`], is an error.
 pub fn random_pairs(
     world: &World,
     area: Bounds,
@@ -123,7 +191,12 @@ pub fn random_pairs(
     seed: u64,
     min_distance_m: f64,
     clearance_m: f64,
-) -> Plan {
+) -> Result<Plan, PlanError> {
+    check_area(area)?;
+    if runs > MAX_RUNS {
+        return Err(PlanError(format!("{runs} runs; at most {MAX_RUNS}")));
+    }
+    let mut budget = MAX_RANDOM_DRAWS;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let draw = |rng: &mut ChaCha8Rng| {
         Vec2::new(
@@ -135,7 +208,8 @@ pub fn random_pairs(
     for index in 0..runs {
         let mut found = None;
         let mut last = area.min;
-        for _ in 0..10_000 {
+        for _ in 0..10_000usize.min(budget) {
+            budget -= 1;
             let a = draw(&mut rng);
             let b = draw(&mut rng);
             last = a;
@@ -159,9 +233,13 @@ pub fn random_pairs(
             None => plan.skipped.push(Skipped {
                 index,
                 start: last,
-                reason: "no free start/target pair found in 10000 draws".into(),
+                reason: if budget == 0 {
+                    format!("the batch's {MAX_RANDOM_DRAWS} draws are spent")
+                } else {
+                    "no free start/target pair found in 10000 draws".into()
+                },
             }),
         }
     }
-    plan
+    Ok(plan)
 }

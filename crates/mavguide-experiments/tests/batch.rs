@@ -68,7 +68,7 @@ fn template() -> Scenario {
 #[test]
 fn perimeter_protocol_on_a_400_m_square_has_64_starts_25_m_apart() {
     let world = town();
-    let plan = perimeter(&world, area(), 25.0, 1.0);
+    let plan = perimeter(&world, area(), 25.0, 1.0).unwrap();
     let n = plan.runs.len() + plan.skipped.len();
     assert_eq!(n, 64);
     // The start on the west edge at (-200, 0) is inside building 4, and it is the target of the
@@ -114,9 +114,9 @@ fn perimeter_protocol_on_a_400_m_square_has_64_starts_25_m_apart() {
 #[test]
 fn random_protocol_is_seeded_and_keeps_pairs_apart_in_free_space() {
     let world = town();
-    let a = random_pairs(&world, area(), 20, 7, 150.0, 1.0);
-    let b = random_pairs(&world, area(), 20, 7, 150.0, 1.0);
-    let c = random_pairs(&world, area(), 20, 8, 150.0, 1.0);
+    let a = random_pairs(&world, area(), 20, 7, 150.0, 1.0).unwrap();
+    let b = random_pairs(&world, area(), 20, 7, 150.0, 1.0).unwrap();
+    let c = random_pairs(&world, area(), 20, 8, 150.0, 1.0).unwrap();
     assert_eq!(a, b);
     assert_ne!(a, c);
     assert_eq!(a.runs.len(), 20);
@@ -130,7 +130,7 @@ fn random_protocol_is_seeded_and_keeps_pairs_apart_in_free_space() {
 #[test]
 fn batch_results_are_identical_at_any_thread_count() {
     let world = town();
-    let plan = perimeter(&world, area(), 50.0, 1.0);
+    let plan = perimeter(&world, area(), 50.0, 1.0).unwrap();
     let one = run_batch(&world, &template(), &plan, 1, &|| {}).unwrap();
     let two = run_batch(&world, &template(), &plan, 2, &|| {}).unwrap();
     let four = run_batch(&world, &template(), &plan, 4, &|| {}).unwrap();

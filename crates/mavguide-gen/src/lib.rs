@@ -40,7 +40,7 @@ use mavguide_world::{BuildOptions, MapFeature, MapGeometry, World};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-pub use params::{CityParams, Preset, ShapeMix};
+pub use params::{CityParams, Preset, ShapeMix, MAX_AREA_SIDE_M};
 pub use shapes::{Shape, Side};
 
 /// Why a city could not be generated.

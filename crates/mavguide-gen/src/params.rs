@@ -8,6 +8,9 @@ use mavguide_core::Vec2;
 
 use crate::GenError;
 
+/// The longest side a generated city may have, metres.
+pub const MAX_AREA_SIDE_M: f64 = 20_000.0;
+
 /// Relative weights of the building shapes (need not sum to 1; all must be >= 0, some > 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShapeMix {
@@ -193,7 +196,8 @@ impl CityParams {
         ]
     }
 
-    /// Checks the parameters make sense together.
+    /// Checks the parameters make sense together (and that the area is at most
+    /// [`MAX_AREA_SIDE_M`] a side, the obstacles at most a million).
     pub fn validate(&self) -> Result<(), GenError> {
         let bad = |m: String| Err(GenError::InvalidParams(m));
         let nums = [
@@ -276,6 +280,13 @@ impl CityParams {
             || w.rectangle + w.l_shape + w.u_shape + w.ring <= 0.0
         {
             return bad("shape weights must be >= 0 and not all 0".into());
+        }
+        if self.area_m.0 > MAX_AREA_SIDE_M || self.area_m.1 > MAX_AREA_SIDE_M {
+            return bad(format!(
+                "the area is {} x {} m; at most {MAX_AREA_SIDE_M} m a side",
+                mavguide_core::Num(self.area_m.0),
+                mavguide_core::Num(self.area_m.1)
+            ));
         }
         if self.obstacles == 0 || self.obstacles > 1_000_000 {
             return bad("the obstacle count must be within 1 ..= 1,000,000".into());

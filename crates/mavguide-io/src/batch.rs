@@ -279,7 +279,7 @@ pub fn is_runs_csv(path: &Path) -> bool {
 
 /// Reads a `batch --out` file back.
 pub fn read_runs_csv(path: &Path) -> Result<Vec<RunRow>, InputError> {
-    let table = crate::csv::Table::read(path)?;
+    let table = crate::csv::Table::read(path, crate::MAX_RUNS_CSV_ROWS)?;
     let bad = |line: usize, message: String| table.error(line, message);
     let col = |name: &str| table.col(name);
     let need = |name: &str| table.need(name);

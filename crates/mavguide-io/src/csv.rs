@@ -13,8 +13,8 @@ pub(crate) struct Table<'a> {
 }
 
 impl<'a> Table<'a> {
-    /// Reads `path`.
-    pub(crate) fn read(path: &'a Path) -> Result<Self, InputError> {
+    /// Reads `path`, refusing more than `max_rows` rows.
+    pub(crate) fn read(path: &'a Path, max_rows: usize) -> Result<Self, InputError> {
         let file = std::fs::File::open(path).map_err(|source| InputError::Io {
             path: path.to_owned(),
             source,
@@ -34,6 +34,13 @@ impl<'a> Table<'a> {
                 continue;
             }
             let line = record.position().map_or(0, |p| p.line() as usize);
+            if rows.len() == max_rows {
+                return Err(error(
+                    path,
+                    line,
+                    format!("more rows than such a file may have ({max_rows})"),
+                ));
+            }
             rows.push((line, record));
         }
         Ok(Table { path, header, rows })
@@ -70,5 +77,25 @@ fn error(path: &Path, line: usize, message: String) -> InputError {
     InputError::Parse {
         path: path.to_owned(),
         message: format!("line {line}: {message}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_with_more_rows_than_allowed_is_refused_at_the_first_extra_row() {
+        let dir = std::env::temp_dir().join(format!("mavguide-csv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("rows.csv");
+        std::fs::write(&p, "a,b\n1,2\n3,4\n5,6\n").unwrap();
+        assert_eq!(Table::read(&p, 3).unwrap().rows.len(), 3);
+        let e = Table::read(&p, 2).err().unwrap().to_string();
+        assert!(
+            e.contains("rows.csv") && e.contains("line 4") && e.contains("(2)"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -123,10 +123,7 @@ pub fn read_run_json(path: &std::path::Path) -> Result<RunJsonFile, crate::Input
         path: path.to_owned(),
         message,
     };
-    let text = std::fs::read_to_string(path).map_err(|source| crate::InputError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
+    let text = crate::limits::read_text(path, crate::MAX_RUN_JSON_BYTES, "run's JSON")?;
     let v: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| bad(format!("not JSON: {e}")))?;
     let outcome = v["outcome"]

@@ -303,10 +303,7 @@ pub struct ScenarioSource {
 impl ScenarioSource {
     /// Reads `path` as TOML.
     pub fn read(path: &Path) -> Result<ScenarioSource, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|source| InputError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text = crate::limits::read_text(path, crate::MAX_TOML_BYTES, "scenario file")?;
         let table: toml::Table = text
             .parse()
             .map_err(|e: toml::de::Error| InputError::Parse {
@@ -756,10 +753,7 @@ impl ScenarioFile {
 
 /// Reads a 6-DOF aircraft parameter file (`[vehicle] params`, `analyze --params`).
 pub fn read_aircraft_params(path: &Path) -> Result<MavParams, InputError> {
-    let text = std::fs::read_to_string(path).map_err(|source| InputError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
+    let text = crate::limits::read_text(path, crate::MAX_TOML_BYTES, "parameter file")?;
     MavParams::from_toml_str(&text).map_err(|e| InputError::Parse {
         path: path.to_owned(),
         message: e.to_string(),

@@ -106,7 +106,7 @@ pub struct TrajectoryFile {
 /// Reads a trajectory CSV written by `mavguide run --trajectory`. Columns are found by name, so
 /// files with more columns (or without the extensions) read too.
 pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
-    let table = crate::csv::Table::read(path)?;
+    let table = crate::csv::Table::read(path, crate::MAX_TRAJECTORY_ROWS)?;
     let bad = |line: usize, message: String| table.error(line, message);
     let col = |name: &str| table.col(name);
     let need = |name: &str| table.need(name);

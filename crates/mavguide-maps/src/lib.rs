@@ -132,8 +132,12 @@ pub enum MapFileError {
     },
 }
 
-/// Loads a map file, choosing the format by extension: `.geojson` / `.json` are GeoJSON;
-/// `.osm` / `.pbf` are reported as unsupported (OpenStreetMap import is not implemented yet).
+/// The largest GeoJSON file read, bytes: it is parsed whole, at several times its size in
+/// memory. (OpenStreetMap files are streamed.)
+pub const MAX_GEOJSON_BYTES: u64 = 256 << 20;
+
+/// Loads a map file, choosing the format by extension: `.geojson` / `.json` are GeoJSON (at most
+/// [`MAX_GEOJSON_BYTES`]); `.osm` / `.pbf` are OpenStreetMap ([`load_osm`]).
 pub fn load_map(path: &Path, opts: &MapOptions) -> Result<LoadedMap, MapFileError> {
     let ext = path
         .extension()
@@ -141,10 +145,27 @@ pub fn load_map(path: &Path, opts: &MapOptions) -> Result<LoadedMap, MapFileErro
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("geojson") | Some("json") => {
-            let text = std::fs::read_to_string(path).map_err(|source| MapFileError::Io {
+            let io = |source| MapFileError::Io {
                 path: path.to_path_buf(),
                 source,
-            })?;
+            };
+            let mut text = String::new();
+            std::io::Read::read_to_string(
+                &mut std::io::Read::take(
+                    std::fs::File::open(path).map_err(io)?,
+                    MAX_GEOJSON_BYTES + 1,
+                ),
+                &mut text,
+            )
+            .map_err(io)?;
+            if text.len() as u64 > MAX_GEOJSON_BYTES {
+                return Err(MapFileError::Parse {
+                    path: path.to_path_buf(),
+                    message: format!(
+                        "larger than a GeoJSON map may be ({MAX_GEOJSON_BYTES} bytes; OpenStreetMap files are streamed)"
+                    ),
+                });
+            }
             parse_geojson(&text, opts).map_err(|e| match e {
                 GeoJsonError::Parse(message) => MapFileError::Parse {
                     path: path.to_path_buf(),

@@ -251,7 +251,7 @@ fn batch_report_has_one_row_per_run() {
         min: Vec2::new(-100.0, -20.0),
         max: Vec2::new(100.0, 220.0),
     };
-    let plan = perimeter(&world, area, 80.0, 1.0);
+    let plan = perimeter(&world, area, 80.0, 1.0).unwrap();
     let batch = run_batch(&world, &scenario, &plan, 2, &|| {}).unwrap();
     assert!(batch.runs.len() >= 5);
     // A full trajectory for the second run only.

@@ -35,6 +35,10 @@ const CLEARANCE_QUERY_MAX_M: f64 = 50.0;
 /// the scenario is written (at about a microsecond a step, some seconds).
 pub const MAX_STEPS: u64 = 20_000_000;
 
+/// The most steps a flight that records its trajectory may take: every step is kept in memory
+/// (some 250 bytes with its scan), so a recorded flight holds at most about half a gigabyte.
+pub const MAX_RECORDED_STEPS: u64 = 2_000_000;
+
 /// Time step, limits and the judging radii.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimConfig {
@@ -326,6 +330,14 @@ pub fn validate(world: &World, start: &Pose, setup: &FlightSetup) -> Result<(), 
             "sim.dt_s",
             format!(
                 "max_time_s / dt_s = {steps:.3e} steps, more than the limit of {MAX_STEPS}: use a larger step or a shorter flight"
+            ),
+        ));
+    }
+    if s.sim.record_trajectory && steps > MAX_RECORDED_STEPS as f64 {
+        return Err(err(
+            "sim.max_time_s",
+            format!(
+                "max_time_s / dt_s = {steps:.3e} steps, and a flight whose every step is recorded (for a trajectory, a picture or a report) may take at most {MAX_RECORDED_STEPS}: use a shorter flight or a larger step"
             ),
         ));
     }

@@ -43,6 +43,9 @@ fn part_name(feature: usize, part: usize) -> String {
     }
 }
 
+/// The most wall segments a map may have (after splitting long walls).
+pub const MAX_OBSTACLES: usize = 5_000_000;
+
 pub(crate) fn build(
     features: Vec<MapFeature>,
     opts: &BuildOptions,
@@ -58,6 +61,35 @@ pub(crate) fn build(
         return Err(MapError::whole_map(
             "empty map: no buildings or walls".to_string(),
         ));
+    }
+    // The wall count, before anything is built on it.
+    let mut segments = 0.0;
+    for f in &features {
+        let chains: Vec<(&[Vec2], bool)> = match &f.geometry {
+            MapGeometry::Polygon(rings) => rings.iter().map(|r| (r.as_slice(), true)).collect(),
+            MapGeometry::LineString(pts) => vec![(pts.as_slice(), false)],
+        };
+        for (pts, closed) in chains {
+            let n = pts.len();
+            let edges = if closed { n } else { n.saturating_sub(1) };
+            for k in 0..edges {
+                let len = pts[k].distance(pts[(k + 1) % n]);
+                segments += match opts.max_segment_m {
+                    Some(m) if len.is_finite() => (len / m).ceil().max(1.0),
+                    _ => 1.0,
+                };
+            }
+        }
+    }
+    if segments > MAX_OBSTACLES as f64 {
+        return Err(MapError::whole_map(format!(
+            "the map would have {} wall segments{}; at most {MAX_OBSTACLES}",
+            mavguide_core::Num(segments),
+            match opts.max_segment_m {
+                Some(m) => format!(" split at {} m", mavguide_core::Num(m)),
+                None => String::new(),
+            }
+        )));
     }
 
     // 1. Clean and validate every part.

@@ -28,6 +28,7 @@ use mavguide_core::{Obstacle, ObstacleId, Vec2};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::RTree;
 
+pub use build::MAX_OBSTACLES;
 pub use error::{MapError, Warning};
 pub use passage::{narrowest_passage, PassageReport};
 pub use stats::{Bounds, MapStats};

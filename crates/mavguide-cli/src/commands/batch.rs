@@ -8,6 +8,9 @@ use mavguide_io::{BatchReport, BatchRows, ScenarioSource};
 use mavguide_world::Bounds;
 use std::path::Path;
 
+/// The most values one `--sweep` may take.
+const MAX_SWEEP_VALUES: usize = 100;
+
 pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
     if !(a.spacing.is_finite() && a.spacing > 0.0) {
         return Err(Failure::Input(format!(
@@ -21,8 +24,15 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
             a.min_distance
         )));
     }
-    if a.threads == Some(0) {
-        return Err(Failure::Input("--threads must be at least 1".into()));
+    match a.threads {
+        Some(0) => return Err(Failure::Input("--threads must be at least 1".into())),
+        Some(n) if n > mavguide_experiments::MAX_THREADS => {
+            return Err(Failure::Input(format!(
+                "--threads {n}: at most {}",
+                mavguide_experiments::MAX_THREADS
+            )))
+        }
+        _ => {}
     }
     let source = match &a.scenario {
         Some(p) => ScenarioSource::read(p).map_err(input)?,
@@ -47,6 +57,12 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
                 .collect();
             if values.is_empty() {
                 return Err(Failure::Input(format!("--sweep {param}: no values given")));
+            }
+            if values.len() > MAX_SWEEP_VALUES {
+                return Err(Failure::Input(format!(
+                    "--sweep {param}: {} values; at most {MAX_SWEEP_VALUES}",
+                    values.len()
+                )));
             }
             (Some(param.trim().to_owned()), values)
         }
@@ -128,7 +144,8 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
             a.min_distance,
             clearance,
         ),
-    };
+    }
+    .map_err(|e| Failure::Input(format!("{}: {e}", map_path.display())))?;
     let threads = a.threads.unwrap_or(0);
     let total = (plan.runs.len() * templates.len()) as u64;
     let progress = progress_bar(total, a.json);
