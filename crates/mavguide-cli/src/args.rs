@@ -194,8 +194,8 @@ pub struct CityArgs {
     #[arg(long, value_name = "N")]
     pub obstacles: Option<usize>,
     /// Wall segment lengths MIN,MEAN,MAX in metres.
-    #[arg(long, value_name = "MIN,MEAN,MAX", value_delimiter = ',', num_args = 3)]
-    pub segments: Option<Vec<f64>>,
+    #[arg(long, value_name = "MIN,MEAN,MAX", value_parser = parse_triple)]
+    pub segments: Option<(f64, f64, f64)>,
     /// Vertex jitter, metres.
     #[arg(long, value_name = "M")]
     pub jitter: Option<f64>,
@@ -468,6 +468,23 @@ fn parse_pair(s: &str) -> Result<(f64, f64), String> {
             .ok_or_else(|| format!("`{}` is not a finite number", t.trim()))
     };
     Ok((num(a)?, num(b)?))
+}
+
+fn parse_triple(s: &str) -> Result<(f64, f64, f64), String> {
+    let v: Vec<&str> = s.split(',').collect();
+    let [a, b, c] = v.as_slice() else {
+        return Err(format!(
+            "expected three numbers separated by commas, got `{s}`"
+        ));
+    };
+    let num = |t: &str| {
+        t.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("`{}` is not a finite number", t.trim()))
+    };
+    Ok((num(a)?, num(b)?, num(c)?))
 }
 
 fn parse_area(s: &str) -> Result<(f64, f64, f64, f64), String> {

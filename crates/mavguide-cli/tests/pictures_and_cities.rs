@@ -198,3 +198,30 @@ fn plot_and_report_re_fly_a_batch_runs_csv_and_check_it_reproduces() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("does not reproduce"));
 }
+
+#[test]
+fn gen_city_takes_segment_lengths_in_the_form_its_help_shows() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c.geojson");
+    let o = out.to_str().unwrap();
+    let args = [
+        "gen",
+        "city",
+        "--preset",
+        "thesis-env1",
+        "--seed",
+        "1",
+        "-o",
+        o,
+    ];
+    let mut with = args.to_vec();
+    with.extend(["--segments", "2,10,30"]);
+    let done = ok(&with);
+    let said = String::from_utf8_lossy(&done.stderr);
+    assert!(said.contains("2.0/") && said.contains("/30.0 m"), "{said}");
+    let mut short = args.to_vec();
+    short.extend(["--segments", "2,10"]);
+    let out = mavguide(&short);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("three numbers"));
+}

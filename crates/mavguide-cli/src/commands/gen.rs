@@ -21,8 +21,8 @@ fn city(c: CityArgs) -> Result<(), Failure> {
     if let Some(n) = c.obstacles {
         params.obstacles = n;
     }
-    if let Some(s) = &c.segments {
-        params.segment_length_m = (s[0], s[1], s[2]);
+    if let Some(s) = c.segments {
+        params.segment_length_m = s;
     }
     if let Some(j) = c.jitter {
         params.jitter_m = j;
