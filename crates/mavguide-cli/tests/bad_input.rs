@@ -424,3 +424,22 @@ fn a_pbf_cut_at_a_block_boundary_exits_2_unless_allowed() {
     assert!(out.status.success());
     assert!(!String::from_utf8_lossy(&out.stderr).contains("truncated"));
 }
+
+#[test]
+fn a_map_given_where_a_scenario_or_an_osm_file_goes_says_so() {
+    let map = examples().join("single-building.geojson");
+    let m = map.to_str().unwrap();
+    let e = fails_with_2(&["run", m]);
+    assert!(
+        e.contains("single-building.geojson: this is JSON (a GeoJSON map?)"),
+        "{e}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.geojson");
+    let e = fails_with_2(&["import", "osm", m, "-o", out.to_str().unwrap()]);
+    assert!(
+        e.contains("this is a GeoJSON map") && !e.contains("blob header"),
+        "{e}"
+    );
+    assert!(!out.exists());
+}

@@ -304,12 +304,17 @@ impl ScenarioSource {
     /// Reads `path` as TOML.
     pub fn read(path: &Path) -> Result<ScenarioSource, InputError> {
         let text = crate::limits::read_text(path, crate::MAX_TOML_BYTES, "scenario file")?;
-        let table: toml::Table = text
-            .parse()
-            .map_err(|e: toml::de::Error| InputError::Parse {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            let json = text.trim_start().starts_with('{');
+            InputError::Parse {
                 path: path.to_owned(),
-                message: e.to_string().trim_end().to_owned(),
-            })?;
+                message: if json {
+                    "this is JSON (a GeoJSON map?), not a scenario file (TOML): give a map with --map, or write a scenario that names it (`map = \"...\"`)".to_owned()
+                } else {
+                    e.to_string().trim_end().to_owned()
+                },
+            }
+        })?;
         Ok(ScenarioSource {
             path: Some(path.to_owned()),
             table,

@@ -11,6 +11,17 @@ pub(super) fn import(a: ImportArgs) -> Result<(), Failure> {
 }
 
 fn osm(a: OsmArgs) -> Result<(), Failure> {
+    let ext = a
+        .input
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if matches!(ext.as_deref(), Some("geojson") | Some("json")) {
+        return Err(Failure::Input(format!(
+            "{}: this is a GeoJSON map; `import osm` reads OpenStreetMap files (.osm, .osm.pbf), and every command reads GeoJSON as it is",
+            a.input.display()
+        )));
+    }
     outputs::check(
         &[&a.input],
         &[Output {
