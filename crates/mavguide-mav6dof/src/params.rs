@@ -12,7 +12,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ParamError {
     /// A field is NaN or infinite, or outside its admissible range.
-    #[error("parameter `{field}` = {value} is invalid: must be {requirement}")]
+    #[error("parameter `{field}` = {} is invalid: must be {requirement}", mavguide_core::Num(*value))]
     Invalid {
         /// Dotted path of the field, e.g. `mass.mass_kg`.
         field: &'static str,
@@ -505,6 +505,15 @@ impl MavParams {
         positive("servo.limit_deg", s.limit_deg)?;
         let ap = &self.autopilot;
         positive("autopilot.speed_mps", ap.speed_mps)?;
+        // The model's atmosphere is constant and its ground flat at zero: an altitude hold below
+        // the ground or in the stratosphere is a typing error, not a flight.
+        if !(0.0..=10_000.0).contains(&ap.altitude_m) {
+            return Err(ParamError::Invalid {
+                field: "autopilot.altitude_m",
+                value: ap.altitude_m,
+                requirement: "within 0 to 10,000 m",
+            });
+        }
         non_negative(
             "autopilot.altitude_gain_rad_per_m",
             ap.altitude_gain_rad_per_m,
@@ -564,6 +573,10 @@ mod tests {
     fn toml_rejects_unknown_fields_and_keeps_defaults() {
         assert!(MavParams::from_toml_str("[mass]\nmas_kg = 1.0\n").is_err());
         // A file that is not TOML at all: the error says where, and does not echo it.
+        let e = MavParams::from_toml_str("[autopilot]\naltitude_m = -1e300\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("autopilot.altitude_m"), "{e}");
         let e = MavParams::from_toml_str("root:x:0:0:secret:/root:/bin/bash\n")
             .unwrap_err()
             .to_string();
