@@ -443,3 +443,92 @@ fn a_map_given_where_a_scenario_or_an_osm_file_goes_says_so() {
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn implausible_trajectories_are_refused_and_good_ones_work_from_any_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("t.csv");
+    let s = examples().join("single-building.toml");
+    ok(&[
+        "run",
+        s.to_str().unwrap(),
+        "--trajectory",
+        csv.to_str().unwrap(),
+    ]);
+    // Re-drawn from another working directory: the recorded scenario's paths are absolute.
+    let out = assert_cmd::Command::cargo_bin("mavguide")
+        .unwrap()
+        .current_dir(dir.path())
+        .args(["plot", "t.csv", "-o", "t.svg"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut rows: Vec<csv_row::Row> = csv_row::read(&csv);
+    // Time running backwards.
+    let mut back = rows.clone();
+    back.swap(5, 6);
+    let p = dir.path().join("back.csv");
+    csv_row::write(&p, &back);
+    let e = fails_with_2(&[
+        "plot",
+        p.to_str().unwrap(),
+        "-o",
+        dir.path().join("b.svg").to_str().unwrap(),
+    ]);
+    assert!(
+        e.contains("back.csv: line 7") && e.contains("time must increase"),
+        "{e}"
+    );
+    // A wall the map does not have.
+    let col = rows[0].iter().position(|h| h == "obstacle").unwrap();
+    let row = rows
+        .iter()
+        .skip(1)
+        .position(|r| !r[col].is_empty())
+        .unwrap()
+        + 1;
+    rows[row][col] = "999".into();
+    let p = dir.path().join("wall.csv");
+    csv_row::write(&p, &rows);
+    let e = fails_with_2(&[
+        "plot",
+        p.to_str().unwrap(),
+        "-o",
+        dir.path().join("w.svg").to_str().unwrap(),
+    ]);
+    assert!(
+        e.contains("names wall 999") && e.contains("has 6 walls"),
+        "{e}"
+    );
+}
+
+/// Rows of a CSV as cells (the `csv` crate: the scenario cell is quoted JSON).
+mod csv_row {
+    pub type Row = Vec<String>;
+
+    pub fn read(p: &std::path::Path) -> Vec<Row> {
+        csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .from_path(p)
+            .unwrap()
+            .records()
+            .map(|r| r.unwrap().iter().map(str::to_owned).collect())
+            .collect()
+    }
+
+    pub fn write(p: &std::path::Path, rows: &[Row]) {
+        let mut w = csv::WriterBuilder::new()
+            .flexible(true)
+            .from_path(p)
+            .unwrap();
+        for r in rows {
+            w.write_record(r).unwrap();
+        }
+        w.flush().unwrap();
+    }
+}

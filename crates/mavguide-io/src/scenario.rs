@@ -666,6 +666,8 @@ impl ScenarioFile {
 
     /// This file with every field filled in from `built`: rebuilding it gives `built` again.
     fn resolved(&self, map: &Path, built: &Scenario) -> ScenarioFile {
+        // Paths made absolute, so that the recorded scenario works from any folder.
+        let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_owned());
         let start = StartSpec {
             position: Some([built.start.position.east, built.start.position.north]),
             heading_deg: Some(built.start.heading.degrees()),
@@ -723,12 +725,12 @@ impl ScenarioFile {
                 model: Some(VehicleKind::Mav6dof),
                 speed_mps: Some(p.autopilot.speed_mps),
                 altitude_m: Some(p.autopilot.altitude_m),
-                params: self.vehicle.params.clone(),
+                params: self.vehicle.params.as_deref().map(absolute),
                 ..VehicleSpec::default()
             },
         };
         ScenarioFile {
-            map: Some(map.to_owned()),
+            map: Some(absolute(map)),
             start,
             target,
             sensor,

@@ -129,7 +129,7 @@ pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
     );
     let mut scenario = None;
     let aircraft: Vec<Option<usize>> = AIRCRAFT_COLUMNS.split(',').map(col).collect();
-    let mut samples = Vec::new();
+    let mut samples: Vec<Sample> = Vec::new();
     let mut transitions: Vec<TransitionRecord> = Vec::new();
     let mut outcome = None;
     for (n, f) in &table.rows {
@@ -154,6 +154,17 @@ pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
         let position = Vec2::new(num(ce, "east_m")?, num(cn, "north_m")?);
         let heading = Heading::from_degrees(num(ch, "heading_deg")?);
         let t_s = num(ct, "t_s")?;
+        if let Some(last) = samples.last() {
+            if t_s <= last.t_s {
+                return Err(bad(
+                    n,
+                    format!(
+                        "`t_s` = {t_s} does not follow the row before ({}): time must increase",
+                        last.t_s
+                    ),
+                ));
+            }
+        }
         let target = match (opt(cte), opt(ctn)) {
             (Some(e), Some(nn)) => Vec2::new(e, nn),
             _ => Vec2::default(),

@@ -122,6 +122,20 @@ fn load(
     let file = scenario_file(scenario, flight.scenario.clone(), path)?;
     let (map_path, built) = build(file, map, path)?;
     let loaded = read_map(&map_path, map_args)?;
+    let walls = loaded.world.obstacles().len();
+    if let Some(s) = flight
+        .samples
+        .iter()
+        .find(|s| s.processing.is_some_and(|id| id.0 as usize >= walls))
+    {
+        return Err(Failure::Input(format!(
+            "{}: at t = {} s the `obstacle` column names wall {}, and {} has {walls} walls: another map?",
+            path.display(),
+            s.t_s,
+            s.processing.map_or(0, |id| id.0),
+            map_path.display()
+        )));
+    }
     let outcome = flight
         .outcome
         .as_deref()
