@@ -8,14 +8,24 @@ use mavguide_sim::{SimConfig, TargetTrack};
 use mavguide_vehicle::Pose;
 use mavguide_world::{BuildOptions, MapFeature, MapGeometry, World};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // Allocations made by this thread only: the test harness's other threads (output capture,
+    // timing) allocate at moments of their own.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // `try_with`: the thread-local may be gone while a thread is torn down.
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -42,9 +52,9 @@ fn allocations_of(max_time_s: f64, world: &World, vehicle: VehicleConfig) -> usi
         },
     };
     let prepared = scenario.prepare().unwrap();
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     let result = prepared.fly(world).unwrap();
-    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    let after = allocations();
     assert_eq!(result.collision, None);
     after - before
 }
