@@ -444,18 +444,31 @@ pub(crate) fn check_polygon(rings: &[Chain]) -> Result<(), (usize, String)> {
             _ => pts[0],
         }
     };
+    // Point in ring by a ray to the east: the outer ring's edges from an R-tree of its own
+    // (a query on all rings' edges would meet every hole on the ray: quadratic for a row of
+    // holes), a hole's edges one by one (only holes whose box holds the point are asked).
+    let crosses = |p: Vec2, a: Vec2, b: Vec2| {
+        let (lo, hi) = if a.north <= b.north { (a, b) } else { (b, a) };
+        lo.north <= p.north && p.north < hi.north && orient(lo, hi, p) > 0
+    };
+    let outer_tree = RTree::bulk_load(edges.iter().filter(|e| e.data.0 == 0).cloned().collect());
     let x_max = tree.root().envelope().upper()[0];
     let inside = |p: Vec2, r: usize| {
-        let ray = AABB::from_corners([p.east, p.north], [x_max, p.north]);
         let mut inside = false;
-        for e in tree.locate_in_envelope_intersecting(&ray) {
-            if e.data.0 != r {
-                continue;
+        if r == 0 {
+            let ray = AABB::from_corners([p.east, p.north], [x_max, p.north]);
+            for e in outer_tree.locate_in_envelope_intersecting(&ray) {
+                let (a, b) = seg(e.data);
+                if crosses(p, a, b) {
+                    inside = !inside;
+                }
             }
-            let (a, b) = seg(e.data);
-            let (lo, hi) = if a.north <= b.north { (a, b) } else { (b, a) };
-            if lo.north <= p.north && p.north < hi.north && orient(lo, hi, p) > 0 {
-                inside = !inside;
+        } else {
+            let pts = &rings[r].pts;
+            for k in 0..pts.len() {
+                if crosses(p, pts[k], pts[(k + 1) % pts.len()]) {
+                    inside = !inside;
+                }
             }
         }
         inside
