@@ -82,7 +82,7 @@ fn map_and_city_sizes_are_bounded() {
         "-o",
         out.to_str().unwrap(),
     ]);
-    assert!(e.contains("1e9 x 1e9 m; at most 20000 m a side"), "{e}");
+    assert!(e.contains("1e9 x 1e9 m; at most 100000 m a side"), "{e}");
     assert!(!out.exists());
 }
 

@@ -9,7 +9,7 @@ use mavguide_core::Vec2;
 use crate::GenError;
 
 /// The longest side a generated city may have, metres.
-pub const MAX_AREA_SIDE_M: f64 = 20_000.0;
+pub const MAX_AREA_SIDE_M: f64 = 100_000.0;
 
 /// Relative weights of the building shapes (need not sum to 1; all must be >= 0, some > 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
