@@ -87,7 +87,13 @@ fn join_rings(mut parts: Vec<(i64, Vec<i64>)>) -> Result<Vec<Vec<i64>>, String> 
 fn relation_footprint(raw: &RawOsm, rel: &RawRelation) -> Result<Footprint, String> {
     let mut outer = Vec::new();
     let mut inner = Vec::new();
+    // A way listed again in the same role is the same ring: taken once (a crafted relation
+    // listing one way 10^5 times would otherwise copy it 10^5 times).
+    let mut seen: HashSet<(i64, bool)> = HashSet::new();
     for m in &rel.members {
+        if !seen.insert((m.way, m.inner)) {
+            continue;
+        }
         let w = raw
             .ways
             .get(&m.way)

@@ -657,3 +657,29 @@ fn osm_data_across_the_antimeridian_is_an_error_naming_the_file_and_building() {
     };
     assert_eq!(import(&path, &opts).report.buildings_kept, 1);
 }
+
+#[test]
+fn a_relation_listing_one_way_many_times_takes_it_once() {
+    // A courtyard building whose relation lists its outer way 100,000 times: read as the
+    // building it is, not 100,000 copies of its ring.
+    let mut members = vec![(300, "outer"); 100_000];
+    members.push((301, "inner"));
+    let osm = Xml::new()
+        .square(300, 0.0, 0.0, 30.0, &[])
+        .square(301, 10.0, 10.0, 10.0, &[])
+        .relation(
+            900,
+            &members,
+            &[("type", "multipolygon"), ("building", "yes")],
+        );
+    let dir = tempfile::tempdir().unwrap();
+    let city = import(&osm.write(&dir, "repeats.osm"), &OsmOptions::default());
+    assert_eq!(city.report.buildings_found, 1);
+    let rings = rings_of(&city, 0);
+    assert_eq!(rings.len(), 2, "one outer ring and its courtyard");
+    assert!(
+        (outer_area(rings) - 900.0).abs() < 1.0,
+        "{}",
+        outer_area(rings)
+    );
+}
