@@ -58,6 +58,25 @@
 //! (the shipped Helsinki sample references 14 buildings' worth of absent nodes); those
 //! buildings are skipped and reported.
 //!
+//! **XML encodings and structure.** `.osm` XML is read in UTF-8 (with or without a byte order
+//! mark) or UTF-16 (either byte order, told by its byte order mark or by its zero bytes),
+//! decoded as it is read. UTF-32, an XML declaration naming an encoding other than UTF-8,
+//! US-ASCII or UTF-16 (ISO-8859-1, windows-1252, ...: it could be misread as UTF-8), and bytes
+//! that are not UTF-8 in a file that names no other encoding, are errors
+//! ([`OsmError::Encoding`]) saying how to convert the file. A byte order mark decides over the
+//! declaration, and a declaration naming UTF-16 or UTF-32 in a file whose first bytes are
+//! `<?xml` in ASCII is the leftover of a conversion (`iconv` keeps it) and read as UTF-8. The
+//! file has one `<osm>` root and nothing after it but comments; `<node>`, `<way>` and
+//! `<relation>` are its children, `<nd>` and `<member>` theirs ([`OsmError::Corrupt`]
+//! otherwise).
+//!
+//! **Ids.** A node, way or relation id that appears twice, in XML or PBF, is an error
+//! ([`OsmError::Corrupt`]) naming it (and, for a node, both positions): OSM tools write each
+//! element once, and a repeat means a broken merge of overlapping files or a history file,
+//! whose versions would otherwise silently replace one another. The check is one hash-set
+//! insertion per element. Deleted elements of a JOSM file are skipped and do not count; a node
+//! position carried by a way ("locations on ways") is not a second appearance of the node.
+//!
 //! **Positions.** Nodes must lie within latitude [-90, 90] and longitude [-180, 180]. A
 //! building spanning more than 180 degrees of longitude, or buildings kept on both sides of
 //! longitude ±180 (more than 180 degrees apart), are an error ([`OsmError::Unsupported`]):
@@ -181,6 +200,17 @@ pub enum OsmError {
         /// The evidence.
         message: String,
     },
+    /// An `.osm` XML file in a character encoding mavguide does not read: UTF-32, one its XML
+    /// declaration names other than UTF-8, US-ASCII or UTF-16 (UTF-16 is decoded), or bytes
+    /// that are not UTF-8 in a file that names no other. Says the encoding and how to convert
+    /// the file.
+    #[error("{}: {message}", path.display())]
+    Encoding {
+        /// The file.
+        path: PathBuf,
+        /// The encoding, and what to do.
+        message: String,
+    },
     /// Nothing to import: no buildings in the file, or none inside the bbox.
     #[error("{}: {message}", path.display())]
     Empty {
@@ -217,6 +247,7 @@ impl OsmError {
             OsmError::Io { path, .. }
             | OsmError::Corrupt { path, .. }
             | OsmError::Truncated { path, .. }
+            | OsmError::Encoding { path, .. }
             | OsmError::Empty { path, .. }
             | OsmError::Unsupported { path, .. }
             | OsmError::Options { path, .. } => path,

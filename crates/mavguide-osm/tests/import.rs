@@ -261,13 +261,21 @@ impl Xml {
             .node(k + 4, e, n + s)
             .way(id, &[k + 1, k + 2, k + 3, k + 4, k + 1], tags)
     }
-    fn write(&self, dir: &tempfile::TempDir, name: &str) -> PathBuf {
-        let path = dir.path().join(name);
-        let text = format!(
+    /// Anything else, as it is.
+    fn raw(mut self, xml: &str) -> Self {
+        self.body += xml;
+        self
+    }
+    /// The whole file.
+    fn text(&self) -> String {
+        format!(
             "<?xml version='1.0' encoding='UTF-8'?>\n<osm version=\"0.6\" generator=\"test\">\n{}</osm>\n",
             self.body
-        );
-        std::fs::write(&path, text).unwrap();
+        )
+    }
+    fn write(&self, dir: &tempfile::TempDir, name: &str) -> PathBuf {
+        let path = dir.path().join(name);
+        std::fs::write(&path, self.text()).unwrap();
         path
     }
 }
@@ -682,4 +690,364 @@ fn a_relation_listing_one_way_many_times_takes_it_once() {
         "{}",
         outer_area(rings)
     );
+}
+
+/// Two houses and a courtyard building, with names outside the Basic Multilingual Plane (a
+/// surrogate pair in UTF-16) and beyond ASCII.
+fn named_town() -> Xml {
+    Xml::new()
+        .square(
+            1,
+            0.0,
+            0.0,
+            10.0,
+            &[("building", "yes"), ("name", "Talo 🏠 ä")],
+        )
+        .square(
+            2,
+            30.0,
+            0.0,
+            10.0,
+            &[("building", "yes"), ("name", "𝄞 Åbo")],
+        )
+        .square(3, 60.0, 0.0, 30.0, &[])
+        .square(4, 70.0, 10.0, 10.0, &[])
+        .relation(
+            9,
+            &[(3, "outer"), (4, "inner")],
+            &[("type", "multipolygon"), ("building", "yes")],
+        )
+}
+
+fn utf16(text: &str, big_endian: bool, bom: bool) -> Vec<u8> {
+    let mut out = Vec::new();
+    let units = (bom.then_some(0xFEFF_u16))
+        .into_iter()
+        .chain(text.encode_utf16());
+    for u in units {
+        out.extend(if big_endian {
+            u.to_be_bytes()
+        } else {
+            u.to_le_bytes()
+        });
+    }
+    out
+}
+
+fn utf32(text: &str, big_endian: bool, bom: bool) -> Vec<u8> {
+    let mut out = Vec::new();
+    for c in (bom.then_some('\u{feff}')).into_iter().chain(text.chars()) {
+        out.extend(if big_endian {
+            u32::from(c).to_be_bytes()
+        } else {
+            u32::from(c).to_le_bytes()
+        });
+    }
+    out
+}
+
+fn write_bytes(dir: &tempfile::TempDir, name: &str, bytes: &[u8]) -> PathBuf {
+    let path = dir.path().join(name);
+    std::fs::write(&path, bytes).unwrap();
+    path
+}
+
+#[test]
+fn utf16_xml_is_decoded_with_or_without_a_byte_order_mark() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = named_town().text();
+    let utf8 = import(
+        &named_town().write(&dir, "town.osm"),
+        &OsmOptions::default(),
+    );
+    assert_eq!(utf8.report.buildings_kept, 3);
+    let declared = text.replace("encoding='UTF-8'", "encoding='UTF-16'");
+    for (name, bytes) in [
+        ("le-bom.osm", utf16(&declared, false, true)),
+        ("be-bom.osm", utf16(&declared, true, true)),
+        ("le.osm", utf16(&declared, false, false)),
+        ("be.osm", utf16(&declared, true, false)),
+        // Re-saved as UTF-16 with its declaration left saying UTF-8: the mark decides.
+        ("resaved.osm", utf16(&text, false, true)),
+        // No declaration at all.
+        (
+            "bare.osm",
+            utf16(&text[text.find("<osm").unwrap()..], true, true),
+        ),
+    ] {
+        let city = import(&write_bytes(&dir, name, &bytes), &OsmOptions::default());
+        assert_eq!(city.features, utf8.features, "{name}");
+        assert_eq!(city.report, utf8.report, "{name}");
+    }
+    // A UTF-8 file whose declaration still says UTF-16 after `iconv -f UTF-16 -t UTF-8`: its
+    // first bytes are `<?xml` in ASCII, so it cannot be UTF-16.
+    let city = import(
+        &write_bytes(&dir, "converted.osm", declared.as_bytes()),
+        &OsmOptions::default(),
+    );
+    assert_eq!(city.features, utf8.features);
+    // And UTF-8 with a byte order mark.
+    let mut bom = vec![0xEF, 0xBB, 0xBF];
+    bom.extend(text.as_bytes());
+    let city = import(&write_bytes(&dir, "bom.osm", &bom), &OsmOptions::default());
+    assert_eq!(city.features, utf8.features);
+}
+
+#[test]
+fn broken_utf16_is_an_error_naming_the_file_and_the_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = utf16(&named_town().text(), false, true);
+    let odd = good[..good.len() - 1].to_vec();
+    // A lone high surrogate in place of the 'T' of "Talo".
+    let at = good.chunks(2).position(|c| c == [b'T', 0]).expect("a T") * 2;
+    let mut lone = good.clone();
+    lone[at..at + 2].copy_from_slice(&0xD800_u16.to_le_bytes());
+    for (name, bytes, words) in [
+        (
+            "odd.osm",
+            odd,
+            format!(
+                "not valid UTF-16: the file ends in the middle of a character (an odd number of bytes) at byte {}",
+                good.len() - 2
+            ),
+        ),
+        (
+            "lone.osm",
+            lone,
+            format!("not valid UTF-16: a lone surrogate at byte {at}"),
+        ),
+    ] {
+        let path = write_bytes(&dir, name, &bytes);
+        let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+        assert!(matches!(err, OsmError::Corrupt { .. }), "{name}: {err}");
+        let msg = err.to_string();
+        assert!(msg.starts_with(&path.display().to_string()), "{msg}");
+        assert!(msg.contains(&words), "{msg}");
+    }
+}
+
+#[test]
+fn utf32_and_other_declared_encodings_are_refused_saying_how_to_convert() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = named_town().text();
+    for (name, bytes, encoding) in [
+        ("le-bom.osm", utf32(&text, false, true), "UTF-32LE"),
+        ("be-bom.osm", utf32(&text, true, true), "UTF-32BE"),
+        ("le.osm", utf32(&text, false, false), "UTF-32LE"),
+        ("be.osm", utf32(&text, true, false), "UTF-32BE"),
+    ] {
+        let path = write_bytes(&dir, name, &bytes);
+        let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+        assert!(matches!(err, OsmError::Encoding { .. }), "{name}: {err}");
+        assert_eq!(
+            err.to_string(),
+            format!(
+                "{}: this is XML in {encoding} (UTF-32); mavguide reads OpenStreetMap XML in UTF-8 or UTF-16 only: convert it to UTF-8 (e.g. `iconv -f {encoding} -t UTF-8 {name} > {}-utf8.osm`) and make its XML declaration say encoding=\"UTF-8\"",
+                path.display(),
+                name.trim_end_matches(".osm")
+            )
+        );
+    }
+    // A declared 8-bit encoding could be misread as UTF-8: refused, even when the bytes happen
+    // to be ASCII. (Names not in ASCII would be Latin-1 bytes here.)
+    for encoding in ["ISO-8859-1", "windows-1252", "Shift_JIS"] {
+        let declared = text.replace("encoding='UTF-8'", &format!("encoding='{encoding}'"));
+        let path = write_bytes(&dir, "latin.osm", declared.as_bytes());
+        let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+        assert!(matches!(err, OsmError::Encoding { .. }), "{err}");
+        let msg = err.to_string();
+        assert!(
+            msg.starts_with(&format!(
+                "{}: its XML declaration says encoding=\"{encoding}\"; ",
+                path.display()
+            )),
+            "{msg}"
+        );
+        assert!(
+            msg.contains(&format!(
+                "`iconv -f {encoding} -t UTF-8 latin.osm > latin-utf8.osm`"
+            )),
+            "{msg}"
+        );
+        // With a UTF-8 byte order mark, the mark decides.
+        let mut bom = vec![0xEF, 0xBB, 0xBF];
+        bom.extend(declared.as_bytes());
+        let city = import(&write_bytes(&dir, "bom.osm", &bom), &OsmOptions::default());
+        assert_eq!(city.report.buildings_kept, 3);
+    }
+    // US-ASCII is UTF-8.
+    let ascii = Xml::new().square(1, 0.0, 0.0, 10.0, B).text();
+    let ascii = ascii.replace("encoding='UTF-8'", "encoding=\"us-ascii\"");
+    let city = import(
+        &write_bytes(&dir, "ascii.osm", ascii.as_bytes()),
+        &OsmOptions::default(),
+    );
+    assert_eq!(city.report.buildings_kept, 1);
+    // Bytes that are not UTF-8 in a file that says nothing else are an error, not mojibake.
+    let latin1: Vec<u8> = text
+        .replace("encoding='UTF-8'", "version='1.0'")
+        .replace("version='1.0' version='1.0'", "version='1.0'")
+        .chars()
+        .map(|c| u32::from(c).min(0xFF) as u8)
+        .collect();
+    let path = write_bytes(&dir, "latin1.osm", &latin1);
+    let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+    assert!(matches!(err, OsmError::Encoding { .. }), "{err}");
+    let msg = err.to_string();
+    assert!(
+        msg.starts_with(&format!(
+            "{}: it is not valid UTF-8 near byte ",
+            path.display()
+        )),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("`iconv -f ISO-8859-1 -t UTF-8 latin1.osm > latin1-utf8.osm`"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn an_element_id_appearing_twice_is_an_error_naming_the_file_and_the_id() {
+    let dir = tempfile::tempdir().unwrap();
+    let town = || {
+        Xml::new()
+            .square(1, 0.0, 0.0, 10.0, B)
+            .square(2, 30.0, 0.0, 10.0, B)
+    };
+    for (name, osm, words) in [
+        (
+            "same-node.osm",
+            town().node(12, 10.0, 0.0),
+            "node 12 appears twice (both times at 60, 25.000179211)",
+        ),
+        (
+            "moved-node.osm",
+            town().node(21, 5.0, 5.0),
+            "node 21 appears twice (at 60, 25.000537634 and at 60.000044878, 25.000089606)",
+        ),
+        (
+            "way.osm",
+            town().way(1, &[21, 22, 23, 21], B),
+            "way 1 appears twice",
+        ),
+        (
+            "relation.osm",
+            town()
+                .relation(7, &[(1, "")], &[("type", "route")])
+                .relation(7, &[(2, "")], &[("type", "multipolygon")]),
+            "relation 7 appears twice",
+        ),
+    ] {
+        let path = osm.write(&dir, name);
+        let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+        assert!(matches!(err, OsmError::Corrupt { .. }), "{name}: {err}");
+        let msg = err.to_string();
+        assert!(msg.starts_with(&path.display().to_string()), "{msg}");
+        assert!(msg.contains(words), "{name}: {msg}");
+        assert!(msg.contains("an OSM file lists each element once"), "{msg}");
+    }
+    // Ids are per kind: node 1, way 1 and relation 1 are three elements.
+    let osm = town().relation(1, &[(1, "outer")], &[("type", "multipolygon")]);
+    import(&osm.write(&dir, "kinds.osm"), &OsmOptions::default());
+}
+
+#[test]
+fn an_osm_file_has_one_osm_root_and_nothing_after_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = Xml::new().square(1, 0.0, 0.0, 10.0, B).text();
+    let body = &text[text.find("<osm").unwrap()..];
+    let second = Xml::new().square(2, 30.0, 0.0, 10.0, B).text();
+    let second = &second[second.find("<osm").unwrap()..];
+    for (name, data, words) in [
+        (
+            "two-roots.osm",
+            format!("{text}{second}"),
+            "<osm> after the closing </osm> tag: an OSM XML file has one <osm> root element",
+        ),
+        (
+            "node-after.osm",
+            format!("{text}<node id=\"5\" lat=\"60\" lon=\"25\"/>\n"),
+            "<node> after the closing </osm> tag",
+        ),
+        (
+            "text-after.osm",
+            format!("{text}trailing words\n"),
+            "text after the closing </osm> tag",
+        ),
+        (
+            "text-before.osm",
+            format!("<?xml version='1.0'?>\nhello\n{body}"),
+            "text before the <osm> root element",
+        ),
+        (
+            "node-before.osm",
+            format!("<node id=\"5\" lat=\"60\" lon=\"25\"/>\n{body}"),
+            "the root element is <node>, not <osm>",
+        ),
+        (
+            "declaration-only.osm",
+            "<?xml version='1.0' encoding='UTF-8'?>\n<!-- nothing -->\n".to_string(),
+            "not an OSM XML file: no <osm> element",
+        ),
+        (
+            "node-in-way.osm",
+            text.replace(
+                "<nd ref=\"12\"/>",
+                "<nd ref=\"12\"/><node id=\"99\" lat=\"60\" lon=\"25\"/>",
+            ),
+            "<node> inside another element",
+        ),
+        (
+            "loose-nd.osm",
+            text.replace("</osm>", "<nd ref=\"11\"/></osm>"),
+            "<nd> outside a way or relation",
+        ),
+    ] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, &data).unwrap();
+        let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+        assert!(matches!(err, OsmError::Corrupt { .. }), "{name}: {err}");
+        let msg = err.to_string();
+        assert!(msg.starts_with(&path.display().to_string()), "{msg}");
+        assert!(msg.contains(words), "{name}: {msg}");
+    }
+    // Comments and processing instructions may follow the root.
+    let path = dir.path().join("comment-after.osm");
+    std::fs::write(&path, format!("{text}<!-- end -->\n<?done?>\n")).unwrap();
+    assert_eq!(
+        import(&path, &OsmOptions::default()).report.buildings_kept,
+        1
+    );
+    // `<osm/>` is an OSM file with nothing in it.
+    let path = dir.path().join("empty-root.osm");
+    std::fs::write(&path, "<?xml version='1.0'?>\n<osm version=\"0.6\"/>\n").unwrap();
+    let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+    assert!(matches!(err, OsmError::Empty { .. }), "{err}");
+}
+
+#[test]
+fn impossible_node_positions_in_xml_are_errors_naming_the_node() {
+    let dir = tempfile::tempdir().unwrap();
+    for (lat, lon) in [
+        ("NaN", "25"),
+        ("60", "nan"),
+        ("inf", "25"),
+        ("60", "-infinity"),
+        ("90.5", "25"),
+        ("60", "180.0001"),
+        ("1e999", "25"),
+    ] {
+        let osm = Xml::new().square(1, 0.0, 0.0, 10.0, B).raw(&format!(
+            "  <node id=\"77\" lat=\"{lat}\" lon=\"{lon}\"/>\n"
+        ));
+        let path = osm.write(&dir, "bad-node.osm");
+        let err = read_osm(&path, &OsmOptions::default(), &enu).unwrap_err();
+        assert!(matches!(err, OsmError::Corrupt { .. }), "{err}");
+        let msg = err.to_string();
+        assert!(
+            msg.contains("bad-node.osm") && msg.contains("node 77 with an impossible position"),
+            "{lat},{lon}: {msg}"
+        );
+    }
 }

@@ -75,11 +75,16 @@ type Way = (i64, Vec<i64>, Tags);
 /// (id, members as (type: 0 node, 1 way, 2 relation; id; role), tags).
 type Relation = (i64, Vec<(u64, i64, &'static str)>, Tags);
 
+/// A way carrying its nodes' positions ("locations on ways", as `osmium add-locations-to-ways`
+/// writes): (id, (node ref, lat, lon)..., tags).
+type LocatedWay = (i64, Vec<(i64, f64, f64)>, Tags);
+
 /// One block's elements.
 #[derive(Default)]
 struct Block {
     nodes: Vec<Node>,
     ways: Vec<Way>,
+    located_ways: Vec<LocatedWay>,
     relations: Vec<Relation>,
 }
 
@@ -122,6 +127,22 @@ impl Block {
             field_varint(&mut m, 1, *id as u64);
             tags(&mut st, &mut m, t);
             field_bytes(&mut m, 8, &packed_delta(refs));
+            field_bytes(&mut group, 3, &m);
+        }
+        for (id, located, t) in &self.located_ways {
+            let mut m = Vec::new();
+            field_varint(&mut m, 1, *id as u64);
+            tags(&mut st, &mut m, t);
+            let units = |f: fn(&(i64, f64, f64)) -> f64| -> Vec<i64> {
+                located
+                    .iter()
+                    .map(|n| (f(n) * 1e7).round() as i64)
+                    .collect()
+            };
+            let refs: Vec<i64> = located.iter().map(|n| n.0).collect();
+            field_bytes(&mut m, 8, &packed_delta(&refs));
+            field_bytes(&mut m, 9, &packed_delta(&units(|n| n.1)));
+            field_bytes(&mut m, 10, &packed_delta(&units(|n| n.2)));
             field_bytes(&mut group, 3, &m);
         }
         for (id, members, t) in &self.relations {
@@ -453,4 +474,105 @@ fn impossible_node_positions_in_a_pbf_are_errors_naming_the_node() {
         );
         assert!(msg.contains("impossible position"), "{msg}");
     }
+}
+
+#[test]
+fn an_element_id_appearing_twice_in_a_pbf_is_an_error_naming_the_id() {
+    let dir = tempfile::tempdir().unwrap();
+    type Edit = fn(&mut Vec<Block>);
+    let cases: [(&str, Edit, &str); 5] = [
+        (
+            "same-node",
+            |b| {
+                let again = b[0].nodes[5].clone();
+                b[0].nodes.push(again);
+            },
+            "node 12 appears twice (both times at 60, 25.0007168)",
+        ),
+        (
+            "moved-node-next-block",
+            |b| {
+                let mut again = b[0].nodes[5].clone();
+                again.1 += 0.001;
+                b.insert(
+                    1,
+                    Block {
+                        nodes: vec![again],
+                        ..Block::default()
+                    },
+                );
+            },
+            "node 12 appears twice (at 60, 25.0007168 and at 60.001, 25.0007168)",
+        ),
+        (
+            "way",
+            |b| b[2].ways.push((101, ring(0), B.to_vec())),
+            "way 101 appears twice",
+        ),
+        (
+            "relation",
+            |b| {
+                let again = b[3].relations[0].clone();
+                b[4].relations.push(again);
+            },
+            "relation 200 appears twice",
+        ),
+        (
+            "other-relation",
+            |b| {
+                b[4].relations
+                    .push((300, vec![(1, 100, "")], vec![("type", "route")]));
+                b[4].relations
+                    .push((300, vec![(1, 101, "")], vec![("type", "route")]));
+            },
+            "relation 300 appears twice",
+        ),
+    ];
+    for (name, edit, words) in cases {
+        let mut blocks = town();
+        edit(&mut blocks);
+        let file = format!("{name}.osm.pbf");
+        let path = write(&dir, &file, &pbf(&blocks));
+        let err = read(&path, &allow()).unwrap_err();
+        assert!(matches!(err, OsmError::Corrupt { .. }), "{name}: {err}");
+        let msg = err.to_string();
+        assert!(msg.starts_with(&path.display().to_string()), "{msg}");
+        assert!(msg.contains(words), "{name}: {msg}");
+        assert!(msg.contains("an OSM file lists each element once"), "{msg}");
+    }
+}
+
+#[test]
+fn positions_carried_by_ways_are_no_second_appearance_of_their_nodes() {
+    let dir = tempfile::tempdir().unwrap();
+    // Two houses whose ways carry their nodes' positions; house 2's nodes also come as nodes,
+    // after the ways (an unsorted file): no node appears twice.
+    let located = |base: i64, east: f64| -> LocatedWay {
+        let nodes = square_nodes(base, east);
+        let mut located: Vec<(i64, f64, f64)> = nodes.iter().map(|n| (n.0, n.1, n.2)).collect();
+        located.push(located[0]);
+        (100 + base, located, B.to_vec())
+    };
+    let blocks = vec![
+        Block {
+            located_ways: vec![located(0, 0.0), located(10, 30.0)],
+            ..Block::default()
+        },
+        Block {
+            nodes: square_nodes(10, 30.0),
+            ..Block::default()
+        },
+    ];
+    let path = write(&dir, "located.osm.pbf", &pbf(&blocks));
+    let city = read(&path, &allow()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(city.report.buildings_kept, 2, "{:?}", city.report.skipped);
+    // But a node given twice as a node still is.
+    let mut blocks = blocks;
+    blocks.push(Block {
+        nodes: square_nodes(10, 30.0)[..1].to_vec(),
+        ..Block::default()
+    });
+    let path = write(&dir, "twice.osm.pbf", &pbf(&blocks));
+    let err = read(&path, &allow()).unwrap_err();
+    assert!(err.to_string().contains("node 11 appears twice"), "{err}");
 }
