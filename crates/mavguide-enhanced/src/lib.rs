@@ -747,8 +747,10 @@ impl<'a> Enhanced<'a> {
                     }
                     // Of the rates between the desired one (not clear) and this one (clear),
                     // the one nearest the desired that is still clear, by bisection: avoiding
-                    // then bends the path no more than it must.
-                    let (mut bad, mut good) = (d, found);
+                    // then bends the path no more than it must. Not across zero, though: if the
+                    // desired one turns the other way, between straight and this one.
+                    let mut bad = if d * c < 0.0 { 0.0 } else { d };
+                    let mut good = found;
                     for _ in 0..4 {
                         let mid = 0.5 * (bad + good.command.rps());
                         match clear(YawRate::from_rps(mid), hold) {
