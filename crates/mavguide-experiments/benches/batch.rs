@@ -54,7 +54,7 @@ fn main() {
                 let t0 = Instant::now();
                 let r = run_batch(&world, &template, &plan, threads, &|| {}).expect("batch");
                 best = best.min(t0.elapsed().as_secs_f64());
-                flown_s = r.runs.iter().map(|x| x.time_s).sum::<f64>();
+                flown_s = r.runs.iter().map(|x| x.verdict.time_s).sum::<f64>();
                 if threads == 1 {
                     let s = Summary::of(&r);
                     assert!(s.runs > 0);

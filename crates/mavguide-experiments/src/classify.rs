@@ -54,7 +54,7 @@ pub fn classify(
     result: &FlightResult,
     samples: &[(f64, Vec2, Heading)],
 ) -> FailureClass {
-    match result.outcome {
+    match result.verdict.outcome {
         Outcome::Reached => FailureClass::Reached,
         Outcome::Timeout if revisits(samples) => FailureClass::Loop,
         Outcome::Timeout => FailureClass::Timeout,
@@ -71,7 +71,7 @@ pub fn classify(
 /// (and not inside the building itself, which a collision never is).
 fn in_pocket(world: &World, result: &FlightResult) -> bool {
     use geo::{ConvexHull, Intersects};
-    let Some(c) = result.collision else {
+    let Some(c) = result.verdict.collision else {
         return false;
     };
     let feature = world.obstacle_feature(c.obstacle);

@@ -22,7 +22,7 @@ pub use stats::{median, quantile, wilson_interval, Summary};
 
 use mavguide_core::Vec2;
 use mavguide_scenario::{Prepared, Scenario};
-use mavguide_sim::{Collision, Outcome};
+use mavguide_sim::{Outcome, Verdict};
 use mavguide_vehicle::Pose;
 use mavguide_world::World;
 use rayon::prelude::*;
@@ -68,18 +68,8 @@ pub struct RunRecord {
     pub start: Pose,
     /// Stationary target.
     pub target: Vec2,
-    /// How it ended.
-    pub outcome: Outcome,
-    /// s.
-    pub time_s: f64,
-    /// m.
-    pub path_length_m: f64,
-    /// Closest approach to a wall, m.
-    pub min_clearance_m: f64,
-    /// Closest approach to the target, m.
-    pub min_target_distance_m: f64,
-    /// The collision, if any.
-    pub collision: Option<Collision>,
+    /// How it ended and what it measured (an infeasible run: not flown, no distance).
+    pub verdict: Verdict,
     /// Number of state changes (not counting the start-up one).
     pub transitions: usize,
     /// State changes per second of flight: the chatter measure.
@@ -243,12 +233,12 @@ pub(crate) fn judge_and_fly(
     let (mut record, flight) = fly_prepared(world, prepared, planned)?;
     record.optimal_length_m = optimal;
     record.spl = optimal.map(|l| {
-        let s = if record.outcome == Outcome::Reached {
+        let s = if record.verdict.outcome == Outcome::Reached {
             1.0
         } else {
             0.0
         };
-        s * l / record.path_length_m.max(l)
+        s * l / record.verdict.path_length_m.max(l)
     });
     Ok((record, Some(flight)))
 }
@@ -258,12 +248,14 @@ fn infeasible_record(planned: &PlannedRun, optimal: Option<f64>, why: String) ->
         index: planned.index,
         start: planned.start,
         target: planned.target,
-        outcome: Outcome::Infeasible,
-        time_s: 0.0,
-        path_length_m: 0.0,
-        min_clearance_m: f64::INFINITY,
-        min_target_distance_m: planned.start.position.distance(planned.target),
-        collision: None,
+        verdict: Verdict {
+            outcome: Outcome::Infeasible,
+            time_s: 0.0,
+            path_length_m: 0.0,
+            min_clearance_m: f64::INFINITY,
+            min_target_distance_m: planned.start.position.distance(planned.target),
+            collision: None,
+        },
         transitions: 0,
         transitions_per_s: 0.0,
         turn_reversals: 0,
@@ -310,16 +302,11 @@ fn fly_prepared(
         index: planned.index,
         start: planned.start,
         target: planned.target,
-        outcome: result.outcome,
-        time_s: result.time_s,
-        path_length_m: result.path_length_m,
-        min_clearance_m: result.min_clearance_m,
-        min_target_distance_m: result.min_target_distance_m,
-        collision: result.collision,
+        verdict: result.verdict,
         transitions,
-        transitions_per_s: per_second(transitions, result.time_s),
+        transitions_per_s: per_second(transitions, result.verdict.time_s),
         turn_reversals: reversals,
-        turn_reversals_per_s: per_second(reversals, result.time_s),
+        turn_reversals_per_s: per_second(reversals, result.verdict.time_s),
         missed_corners,
         class,
         optimal_length_m: None,

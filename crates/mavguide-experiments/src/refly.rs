@@ -38,7 +38,7 @@ pub struct Reflown {
 pub fn first_and_failures(runs: &[RunRecord], max_failed: usize) -> Vec<usize> {
     let mut chosen: Vec<usize> = runs
         .iter()
-        .filter(|r| !matches!(r.outcome, Outcome::Reached | Outcome::Infeasible))
+        .filter(|r| !matches!(r.verdict.outcome, Outcome::Reached | Outcome::Infeasible))
         .map(|r| r.index)
         .take(max_failed)
         .collect();
@@ -72,19 +72,22 @@ pub fn refly(
             target: row.target,
         };
         let (record, flight) = judge_and_fly(world, &prepared, &judge, &planned)?;
-        let time = (record.time_s * 1e6).round() / 1e6;
-        if record.outcome.name() != row.outcome || time != row.time_s {
+        let time = (record.verdict.time_s * 1e6).round() / 1e6;
+        if record.verdict.outcome.name() != row.outcome || time != row.time_s {
             return Err(BatchError(format!(
                 "run {} does not reproduce ({} after {} s recorded, {} after {} s now): \
                  was it flown with another scenario or map?",
                 row.index,
                 row.outcome,
                 row.time_s,
-                record.outcome.name(),
+                record.verdict.outcome.name(),
                 time
             )));
         }
-        let failed = !matches!(record.outcome, Outcome::Reached | Outcome::Infeasible);
+        let failed = !matches!(
+            record.verdict.outcome,
+            Outcome::Reached | Outcome::Infeasible
+        );
         failures += usize::from(failed);
         if let Some(flight) = flight.filter(|_| k == 0 || (failed && failures <= max_failed)) {
             flights.push((record.index, flight));

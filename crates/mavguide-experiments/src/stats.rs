@@ -97,23 +97,26 @@ impl Summary {
     /// Summarises `batch`.
     pub fn of(batch: &BatchResult) -> Summary {
         let all = &batch.runs;
-        let count = |o: Outcome| all.iter().filter(|r| r.outcome == o).count();
+        let count = |o: Outcome| all.iter().filter(|r| r.verdict.outcome == o).count();
         let reached = count(Outcome::Reached);
         let infeasible = count(Outcome::Infeasible);
         // Everything below is over the runs flown.
         let flown: Vec<&crate::RunRecord> = all
             .iter()
-            .filter(|r| r.outcome != Outcome::Infeasible)
+            .filter(|r| r.verdict.outcome != Outcome::Infeasible)
             .collect();
         let runs = &flown;
         let feasible = runs.len();
         let fold_min = |it: &mut dyn Iterator<Item = f64>| it.fold(f64::INFINITY, f64::min);
-        let mut misses: Vec<f64> = runs.iter().map(|r| r.min_target_distance_m).collect();
+        let mut misses: Vec<f64> = runs
+            .iter()
+            .map(|r| r.verdict.min_target_distance_m)
+            .collect();
         let spls: Vec<f64> = runs.iter().filter_map(|r| r.spl).collect();
         let mut ratios: Vec<f64> = runs
             .iter()
-            .filter(|r| r.outcome == Outcome::Reached)
-            .filter_map(|r| r.optimal_length_m.map(|l| r.path_length_m / l))
+            .filter(|r| r.verdict.outcome == Outcome::Reached)
+            .filter_map(|r| r.optimal_length_m.map(|l| r.verdict.path_length_m / l))
             .filter(|x| x.is_finite())
             .collect();
         Summary {
@@ -137,18 +140,18 @@ impl Summary {
             },
             path_ratio_median: quantile(&mut ratios, 0.5),
             path_ratio_p90: quantile(&mut ratios, 0.9),
-            min_clearance_m: fold_min(&mut runs.iter().map(|r| r.min_clearance_m)),
+            min_clearance_m: fold_min(&mut runs.iter().map(|r| r.verdict.min_clearance_m)),
             min_clearance_reached_m: fold_min(
                 &mut runs
                     .iter()
-                    .filter(|r| r.outcome == Outcome::Reached)
-                    .map(|r| r.min_clearance_m),
+                    .filter(|r| r.verdict.outcome == Outcome::Reached)
+                    .map(|r| r.verdict.min_clearance_m),
             ),
             median_min_target_distance_m: median(&mut misses),
             max_miss_reached_m: runs
                 .iter()
-                .filter(|r| r.outcome == Outcome::Reached)
-                .map(|r| r.min_target_distance_m)
+                .filter(|r| r.verdict.outcome == Outcome::Reached)
+                .map(|r| r.verdict.min_target_distance_m)
                 .fold(0.0, f64::max),
             loops: runs
                 .iter()

@@ -142,8 +142,8 @@ fn batch_results_are_identical_at_any_thread_count() {
     // Wide streets, opposite targets: the thesis's automaton gets most of these.
     assert!(s.reached * 2 > s.runs, "{s:?}");
     for r in &one.runs {
-        if r.outcome == Outcome::Reached {
-            assert!(r.min_target_distance_m <= 1.0);
+        if r.verdict.outcome == Outcome::Reached {
+            assert!(r.verdict.min_target_distance_m <= 1.0);
         }
         assert!(r.path.len() >= 2);
     }
@@ -184,7 +184,7 @@ fn a_collision_inside_a_narrow_alley_is_classed_as_a_dead_end() {
         skipped: vec![],
     };
     let r = run_batch(&world, &template(), &plan, 1, &|| {}).unwrap();
-    assert_eq!(r.runs[0].outcome, Outcome::Collided);
+    assert_eq!(r.runs[0].verdict.outcome, Outcome::Collided);
     assert_eq!(r.runs[0].class, FailureClass::DeadEnd);
     assert_eq!(Summary::of(&r).dead_ends, 1);
 }
@@ -214,14 +214,19 @@ fn infeasible_starts_are_counted_apart_and_rates_are_over_feasible_runs() {
     };
     let b = run_batch(&world, &template(), &plan, 1, &|| {}).unwrap();
     let (bad, good) = (&b.runs[0], &b.runs[1]);
-    assert_eq!(bad.outcome, Outcome::Infeasible, "{:?}", bad.infeasible);
+    assert_eq!(
+        bad.verdict.outcome,
+        Outcome::Infeasible,
+        "{:?}",
+        bad.infeasible
+    );
     assert!(bad.infeasible.as_deref().unwrap().contains("no manoeuvre"));
-    assert_eq!(bad.time_s, 0.0);
-    assert_eq!(good.outcome, Outcome::Reached);
+    assert_eq!(bad.verdict.time_s, 0.0);
+    assert_eq!(good.verdict.outcome, Outcome::Reached);
     let l = good.optimal_length_m.unwrap();
     assert!((l - 380.0).abs() < 1e-6, "{l}");
     // Reached within the capture radius, the flown path can be a little shorter than l.
-    assert!((good.spl.unwrap() - l / good.path_length_m.max(l)).abs() < 1e-12);
+    assert!((good.spl.unwrap() - l / good.verdict.path_length_m.max(l)).abs() < 1e-12);
     let s = Summary::of(&b);
     assert_eq!((s.runs, s.infeasible, s.feasible, s.reached), (2, 1, 1, 1));
     assert_eq!(s.success_rate, 1.0);

@@ -90,10 +90,10 @@ fn enhanced() -> GuidanceConfig {
 fn brief(r: &RunRecord) -> String {
     format!(
         "{} ({:?}) after {:.2} s, clearance {:.2} m, {} transitions ({:.2}/s), {} missed corners, {:.2} turn reversals/s",
-        r.outcome.name(),
+        r.verdict.outcome.name(),
         r.class,
-        r.time_s,
-        r.min_clearance_m,
+        r.verdict.time_s,
+        r.verdict.min_clearance_m,
         r.transitions,
         r.transitions_per_s,
         r.missed_corners,
@@ -103,8 +103,11 @@ fn brief(r: &RunRecord) -> String {
 
 fn assert_enhanced_reaches(r: &RunRecord) {
     let b = brief(r);
-    assert_eq!(r.outcome, Outcome::Reached, "{b}");
-    assert!(r.collision.is_none() && r.min_clearance_m > 0.14, "{b}");
+    assert_eq!(r.verdict.outcome, Outcome::Reached, "{b}");
+    assert!(
+        r.verdict.collision.is_none() && r.verdict.min_clearance_m > 0.14,
+        "{b}"
+    );
     assert!(r.turn_reversals_per_s <= 0.3, "{b}");
 }
 
@@ -115,7 +118,7 @@ fn assert_enhanced_reaches(r: &RunRecord) {
 fn loop_in_a_u_courtyard() {
     let w = map("u-courtyard.geojson");
     let t = fly(&w, (0.0, 0.0), 0.0, (0.0, 200.0), thesis(), 20.0);
-    assert_eq!(t.outcome, Outcome::Timeout, "{}", brief(&t));
+    assert_eq!(t.verdict.outcome, Outcome::Timeout, "{}", brief(&t));
     assert_eq!(t.class, FailureClass::Loop, "{}", brief(&t));
     let e = fly(&w, (0.0, 0.0), 0.0, (0.0, 200.0), enhanced(), 20.0);
     assert_enhanced_reaches(&e);
@@ -128,7 +131,7 @@ fn collision_while_heading_away() {
     let w = map("heading-away.geojson");
     let (start, heading, target) = ((1177.115, 204.581), 137.591, (1375.0, 0.0));
     let t = fly(&w, start, heading, target, thesis(), 15.0);
-    assert_eq!(t.outcome, Outcome::Collided, "{}", brief(&t));
+    assert_eq!(t.verdict.outcome, Outcome::Collided, "{}", brief(&t));
     assert_eq!(t.class, FailureClass::CollisionHeadingAway, "{}", brief(&t));
     assert_enhanced_reaches(&fly(&w, start, heading, target, enhanced(), 15.0));
 }
@@ -141,7 +144,7 @@ fn missed_outside_corner() {
     let (start, heading, target) = ((881.436, 379.271), -0.697, (850.0, 1200.0));
     let t = fly(&w, start, heading, target, thesis(), 15.0);
     assert!(t.missed_corners >= 1, "{}", brief(&t));
-    assert_ne!(t.outcome, Outcome::Reached, "{}", brief(&t));
+    assert_ne!(t.verdict.outcome, Outcome::Reached, "{}", brief(&t));
     assert_enhanced_reaches(&fly(&w, start, heading, target, enhanced(), 15.0));
 }
 
@@ -155,7 +158,7 @@ fn the_corner_blind_spot() {
         .world;
     let (start, heading, target) = ((100.0, 100.0), -90.0, (-100.0, 100.0));
     let t = fly(&w, start, heading, target, thesis(), 20.0);
-    assert_eq!(t.outcome, Outcome::Collided, "{}", brief(&t));
+    assert_eq!(t.verdict.outcome, Outcome::Collided, "{}", brief(&t));
     assert_eq!(t.transitions, 0, "no state change: the wall is never seen");
     assert_enhanced_reaches(&fly(&w, start, heading, target, enhanced(), 20.0));
 }
@@ -168,7 +171,7 @@ fn chatter_along_a_wall() {
     let (start, heading, target) = ((5.012, 326.723), 71.030, (1600.0, 875.0));
     let t = fly(&w, start, heading, target, thesis(), 15.0);
     assert!(t.transitions_per_s > 1.0, "{}", brief(&t));
-    assert_ne!(t.outcome, Outcome::Reached, "{}", brief(&t));
+    assert_ne!(t.verdict.outcome, Outcome::Reached, "{}", brief(&t));
     // The target is 1.6 km away.
     let e = fly_for(&w, start, heading, target, enhanced(), 15.0, 400.0);
     assert_enhanced_reaches(&e);

@@ -29,23 +29,26 @@ pub const RUN_COLUMNS: &[Column] = &[
     ("start_heading_deg", |r| num(r.start.heading.degrees())),
     ("target_east_m", |r| num(r.target.east)),
     ("target_north_m", |r| num(r.target.north)),
-    ("outcome", |r| r.outcome.name().to_owned()),
+    ("outcome", |r| r.verdict.outcome.name().to_owned()),
     ("class", |r| r.class.name().to_owned()),
-    ("time_s", |r| num((r.time_s * 1e6).round() / 1e6)),
-    ("path_length_m", |r| num(r.path_length_m)),
-    ("min_clearance_m", |r| num(r.min_clearance_m)),
-    ("min_target_distance_m", |r| num(r.min_target_distance_m)),
+    ("time_s", |r| num((r.verdict.time_s * 1e6).round() / 1e6)),
+    ("path_length_m", |r| num(r.verdict.path_length_m)),
+    ("min_clearance_m", |r| num(r.verdict.min_clearance_m)),
+    ("min_target_distance_m", |r| {
+        num(r.verdict.min_target_distance_m)
+    }),
     ("transitions", |r| r.transitions.to_string()),
     ("transitions_per_s", |r| num(r.transitions_per_s)),
     ("missed_corners", |r| r.missed_corners.to_string()),
     ("collision_east_m", |r| {
-        opt(r.collision.map(|c| c.position.east))
+        opt(r.verdict.collision.map(|c| c.position.east))
     }),
     ("collision_north_m", |r| {
-        opt(r.collision.map(|c| c.position.north))
+        opt(r.verdict.collision.map(|c| c.position.north))
     }),
     ("collision_obstacle", |r| {
-        r.collision
+        r.verdict
+            .collision
             .map(|c| c.obstacle.0.to_string())
             .unwrap_or_default()
     }),
@@ -168,7 +171,7 @@ pub struct FailureReport {
     /// `[east, north]`.
     pub target: [f64; 2],
     /// Outcome.
-    pub outcome: &'static str,
+    pub outcome: mavguide_sim::Outcome,
     /// Failure class.
     pub class: &'static str,
 }
@@ -220,7 +223,7 @@ impl BatchReport {
                 .iter()
                 .filter(|r| {
                     !matches!(
-                        r.outcome,
+                        r.verdict.outcome,
                         mavguide_sim::Outcome::Reached | mavguide_sim::Outcome::Infeasible
                     )
                 })
@@ -228,7 +231,7 @@ impl BatchReport {
                     index: r.index,
                     start: [r.start.position.east, r.start.position.north],
                     target: [r.target.east, r.target.north],
-                    outcome: r.outcome.name(),
+                    outcome: r.verdict.outcome,
                     class: r.class.name(),
                 })
                 .collect(),

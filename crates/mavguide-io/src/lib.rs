@@ -19,7 +19,7 @@ pub use check::{
     to_json_pretty, CheckBounds, CheckFrame, CheckReport, NarrowestPassage, SegmentLengths,
 };
 pub use limits::{MAX_RUNS_CSV_ROWS, MAX_RUN_JSON_BYTES, MAX_TOML_BYTES, MAX_TRAJECTORY_ROWS};
-pub use report::{read_run_json, CollisionReport, RunJsonFile, RunReport, TransitionReport};
+pub use report::{read_run_json, RunJsonFile, RunReport};
 pub use scenario::{
     read_aircraft_params, GuidanceSpec, ScenarioBuild, ScenarioFile, ScenarioSource, SensorSpec,
     SimSpec, StartSpec, TargetSpec, VehicleSpec,

@@ -80,7 +80,14 @@ pub fn write_trajectory_csv(
                 .map(|h| format!("{:.6}", h.degrees()))
                 .unwrap_or_default(),
         );
-        row.push(if i == last { result.outcome.name() } else { "" }.to_owned());
+        row.push(
+            if i == last {
+                result.verdict.outcome.name()
+            } else {
+                ""
+            }
+            .to_owned(),
+        );
         row.push(match (&scenario, i) {
             (Some(text), 0) => text.clone(),
             _ => String::new(),

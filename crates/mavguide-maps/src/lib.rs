@@ -197,9 +197,49 @@ struct RawPart {
 
 /// Parses GeoJSON text into a map (see the crate docs for what is read and how).
 pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJsonError> {
+    let Document {
+        geoms,
+        foreign,
+        local,
+    } = read_document(text)?;
+    let (parts, mut warnings, skipped) = collect_parts(geoms);
+    let lonlat_box = check_positions(&parts, local)?;
+    let frame = choose_frame(local, opts.origin, lonlat_box)?;
+    let features = project(&parts, frame);
+    let (world, build_warnings) = World::build(
+        features,
+        &BuildOptions {
+            max_segment_m: opts.max_segment_m,
+        },
+    )?;
+    warnings.extend(build_warnings);
+    let area = match (&frame, declared_area(foreign.as_ref())?) {
+        (Frame::Local, Some(b)) => Some(b),
+        _ => None,
+    };
+    Ok(LoadedMap {
+        world,
+        warnings,
+        frame,
+        skipped_geometries: skipped.len(),
+        area,
+    })
+}
+
+/// A GeoJSON document as the loader needs it.
+struct Document {
+    /// Each feature's geometry, by feature index.
+    geoms: Vec<(usize, Option<Geometry>)>,
+    /// The top level's foreign members (`frame`, `area`).
+    foreign: Option<JsonObject>,
+    /// True when it declares `"frame": "local"` (metres).
+    local: bool,
+}
+
+fn read_document(text: &str) -> Result<Document, GeoJsonError> {
     let gj: GeoJson = serde_json::from_str(text)
         .map_err(|e| GeoJsonError::Parse(format!("invalid GeoJSON: {e}")))?;
-    let (geoms, foreign): (Vec<(usize, Option<Geometry>)>, Option<JsonObject>) = match gj {
+    let (geoms, foreign) = match gj {
         GeoJson::FeatureCollection(fc) => (
             fc.features
                 .into_iter()
@@ -229,6 +269,18 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
         }
     };
 
+    Ok(Document {
+        geoms,
+        foreign,
+        local,
+    })
+}
+
+/// The polygons and lines of `geoms`, part by part, with warnings for features without
+/// geometry and the kinds of the other geometries skipped.
+fn collect_parts(
+    geoms: Vec<(usize, Option<Geometry>)>,
+) -> (Vec<RawPart>, Vec<Warning>, Vec<&'static str>) {
     let mut warnings = Vec::new();
     let mut skipped: Vec<&'static str> = Vec::new();
     let mut parts: Vec<RawPart> = Vec::new();
@@ -298,6 +350,12 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
         });
     }
 
+    (parts, warnings, skipped)
+}
+
+/// Checks every position (two coordinates, and for WGS84 in range, no ring across the
+/// antimeridian); the longitude/latitude box of them all (min lon, min lat, max lon, max lat).
+fn check_positions(parts: &[RawPart], local: bool) -> Result<Option<[f64; 4]>, GeoJsonError> {
     // Check positions, and for WGS84 the ranges, before choosing the origin.
     let err = |p: &RawPart, ring: usize, problem: String| MapError {
         feature: Some(p.feature),
@@ -308,7 +366,7 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
     let mut lonlat_box: Option<[f64; 4]> = None; // min lon, min lat, max lon, max lat
                                                  // Per feature: (feature, west lon, its part, east lon, its part).
     let mut extents: Vec<(usize, f64, usize, f64, usize)> = Vec::new();
-    for p in &parts {
+    for p in parts {
         for (r, ring) in p.rings.iter().enumerate() {
             let (mut west, mut east) = (f64::INFINITY, f64::NEG_INFINITY);
             for (k, pos) in ring.iter().enumerate() {
@@ -370,10 +428,20 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
         }
     }
     check_longitudes(&extents)?;
-    let frame = if local {
+    Ok(lonlat_box)
+}
+
+/// The frame the map is read in: local metres, or WGS84 about the given origin or the middle
+/// of the data.
+fn choose_frame(
+    local: bool,
+    origin: Option<(f64, f64)>,
+    lonlat_box: Option<[f64; 4]>,
+) -> Result<Frame, GeoJsonError> {
+    Ok(if local {
         Frame::Local
     } else {
-        let (lat0, lon0) = match (opts.origin, lonlat_box) {
+        let (lat0, lon0) = match (origin, lonlat_box) {
             (Some((lat, lon)), _) => {
                 if !(-90.0..=90.0).contains(&lat) || !(-180.0..=180.0).contains(&lon) {
                     return Err(GeoJsonError::Parse(format!(
@@ -389,7 +457,11 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
             origin_lat_deg: lat0,
             origin_lon_deg: lon0,
         }
-    };
+    })
+}
+
+/// The parts in local metres.
+fn project(parts: &[RawPart], frame: Frame) -> Vec<MapFeature> {
     let to_local = |pos: &Position| match frame {
         Frame::Local => Vec2::new(pos[0], pos[1]),
         Frame::Wgs84 {
@@ -398,7 +470,7 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
         } => projection::geodetic_to_local(pos[1], pos[0], origin_lat_deg, origin_lon_deg),
     };
 
-    let features: Vec<MapFeature> = parts
+    parts
         .iter()
         .map(|p| {
             let mut rings = p
@@ -416,25 +488,7 @@ pub fn parse_geojson(text: &str, opts: &MapOptions) -> Result<LoadedMap, GeoJson
                 geometry,
             }
         })
-        .collect();
-    let (world, build_warnings) = World::build(
-        features,
-        &BuildOptions {
-            max_segment_m: opts.max_segment_m,
-        },
-    )?;
-    warnings.extend(build_warnings);
-    let area = match (&frame, declared_area(foreign.as_ref())?) {
-        (Frame::Local, Some(b)) => Some(b),
-        _ => None,
-    };
-    Ok(LoadedMap {
-        world,
-        warnings,
-        frame,
-        skipped_geometries: skipped.len(),
-        area,
-    })
+        .collect()
 }
 
 /// Longitudes further apart than this are no city: the antimeridian (±180) lies between them.

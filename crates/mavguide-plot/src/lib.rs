@@ -90,7 +90,7 @@ impl<'a> FlightView<'a> {
         FlightView {
             samples: &result.trajectory,
             transitions: &result.transitions,
-            collision: result.collision,
+            collision: result.verdict.collision,
             target,
             label: None,
             states: result.states,

@@ -637,7 +637,7 @@ fn single_building() -> (World, FlightResult, TargetTrack) {
 #[test]
 fn figure_3_4_6_from_a_real_flight() {
     let (world, result, target) = single_building();
-    assert_eq!(result.outcome, Outcome::Reached);
+    assert_eq!(result.verdict.outcome, Outcome::Reached);
     let flight = FlightView::of(&result, &target);
     let svg = map_flight(&world, &flight, &PlotOptions::default(), Format::Svg).unwrap();
     let t = svg_text(&svg);
@@ -704,7 +704,13 @@ fn figure_3_4_6_from_a_real_flight() {
             };
             let r = fly(&world, &sc).unwrap();
             let path: Vec<Vec2> = r.trajectory.iter().map(|s| s.position).collect();
-            flown.push((path, start, tgt, r.outcome, r.collision.map(|c| c.position)));
+            flown.push((
+                path,
+                start,
+                tgt,
+                r.verdict.outcome,
+                r.verdict.collision.map(|c| c.position),
+            ));
         }
         let runs: Vec<BatchRunView> = flown
             .iter()

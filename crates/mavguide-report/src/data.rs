@@ -13,7 +13,8 @@
 //!   "runs": [{ "index", "start", "heading_deg", "target", "outcome", "class",
 //!              "time_s", "path_length_m", "min_clearance_m", "min_target_distance_m",
 //!              "collision": null | {"t_s", "east", "north", "obstacle"},
-//!              "transition_count", "transitions": [{"t_s", "from", "to", "east", "north"}],
+//!              "transition_count", "transitions": [{"t_s", "from", "to", "east", "north", "heading_deg"}],
+//!              // outcome .. collision and the transitions as the simulator serialises them
 //!              "path": [[e, n], ..],              // empty when "trace" is given
 //!              "trace": null | { "t", "e", "n", "h" (deg), "y" (yaw-rate command, rad/s),
 //!                                "s" (state number), "p" (obstacle index or -1),
@@ -27,7 +28,7 @@
 use crate::{BatchView, RunView, MAX_SAMPLES, MAX_SCANS};
 use mavguide_core::{ScanGeometry, StateLabel, Vec2};
 use mavguide_experiments::RunRecord;
-use mavguide_sim::{Collision, FlightResult, Sample, ScanLog, TargetTrack, TransitionRecord};
+use mavguide_sim::{Sample, ScanLog, TargetTrack, Verdict};
 use mavguide_world::{Bounds, World};
 use serde_json::{json, Map, Value};
 
@@ -124,34 +125,6 @@ fn scan_geometry(g: Option<ScanGeometry>) -> Value {
     }
 }
 
-fn collision(c: &Option<Collision>) -> Value {
-    match c {
-        None => Value::Null,
-        Some(c) => json!({
-            "t_s": round(c.t_s, 6),
-            "east": mm(c.position.east),
-            "north": mm(c.position.north),
-            "obstacle": c.obstacle.0,
-        }),
-    }
-}
-
-fn transitions(ts: &[TransitionRecord]) -> Value {
-    Value::Array(
-        ts.iter()
-            .map(|t| {
-                json!({
-                    "t_s": round(t.t_s, 6),
-                    "from": t.from.map(|s| s.name),
-                    "to": t.to.name,
-                    "east": mm(t.position.east),
-                    "north": mm(t.position.north),
-                })
-            })
-            .collect(),
-    )
-}
-
 /// Extends `b` by `points`.
 fn extend(b: &mut Option<Bounds>, points: impl IntoIterator<Item = Vec2>) {
     let all = b
@@ -222,16 +195,12 @@ fn finish(
     m
 }
 
-fn flight_numbers(r: &FlightResult, m: &mut Map<String, Value>) {
-    m.insert("outcome".into(), json!(r.outcome.name()));
-    m.insert("time_s".into(), round(r.time_s, 3));
-    m.insert("path_length_m".into(), round(r.path_length_m, 2));
-    m.insert("min_clearance_m".into(), round(r.min_clearance_m, 3));
-    m.insert(
-        "min_target_distance_m".into(),
-        round(r.min_target_distance_m, 3),
-    );
-    m.insert("collision".into(), collision(&r.collision));
+/// The verdict's fields (`outcome`, `time_s`, ..., `collision`), as the simulator serialises
+/// them for every record of a run.
+fn verdict(v: &Verdict, m: &mut Map<String, Value>) {
+    if let Ok(Value::Object(o)) = serde_json::to_value(v) {
+        m.extend(o);
+    }
 }
 
 /// The data of a run report.
@@ -261,13 +230,16 @@ pub(crate) fn run_data(world: &World, run: &RunView) -> Map<String, Value> {
         heading.map_or(Value::Null, |h| round(h.degrees(), 2)),
     );
     rm.insert("target".into(), point(target0));
-    flight_numbers(r, &mut rm);
+    verdict(&r.verdict, &mut rm);
     rm.insert("class".into(), Value::Null);
     rm.insert(
         "transition_count".into(),
         json!(r.transitions.len().saturating_sub(1)),
     );
-    rm.insert("transitions".into(), transitions(&r.transitions));
+    rm.insert(
+        "transitions".into(),
+        serde_json::to_value(&r.transitions).unwrap_or(Value::Null),
+    );
     if r.trajectory.is_empty() {
         // No trajectory: the transition points are all there is of the path.
         let path: Vec<Value> = r.transitions.iter().map(|t| point(t.position)).collect();
@@ -304,16 +276,8 @@ fn record(rec: &RunRecord, samples: Option<(&[Sample], Option<&ScanLog>)>) -> Va
     rm.insert("start".into(), point(rec.start.position));
     rm.insert("heading_deg".into(), round(rec.start.heading.degrees(), 2));
     rm.insert("target".into(), point(rec.target));
-    rm.insert("outcome".into(), json!(rec.outcome.name()));
+    verdict(&rec.verdict, &mut rm);
     rm.insert("class".into(), json!(rec.class.name()));
-    rm.insert("time_s".into(), round(rec.time_s, 3));
-    rm.insert("path_length_m".into(), round(rec.path_length_m, 2));
-    rm.insert("min_clearance_m".into(), round(rec.min_clearance_m, 3));
-    rm.insert(
-        "min_target_distance_m".into(),
-        round(rec.min_target_distance_m, 3),
-    );
-    rm.insert("collision".into(), collision(&rec.collision));
     rm.insert("transition_count".into(), json!(rec.transitions));
     rm.insert("transitions".into(), json!([]));
     match samples {

@@ -78,7 +78,7 @@ fn run_report_embeds_the_flight() {
     );
     assert_eq!(data["sensor_range_m"], 20.0);
     let run = &data["runs"][0];
-    assert_eq!(run["outcome"], result.outcome.name());
+    assert_eq!(run["outcome"], result.verdict.outcome.name());
     let trace = &run["trace"];
     let n = result.trajectory.len();
     assert!(n > 1000 && n <= MAX_SAMPLES, "{n} samples");
@@ -274,7 +274,7 @@ fn batch_report_has_one_row_per_run() {
     assert_eq!(runs.len(), batch.runs.len());
     for (row, rec) in runs.iter().zip(&batch.runs) {
         assert_eq!(row["index"], rec.index);
-        assert_eq!(row["outcome"], rec.outcome.name());
+        assert_eq!(row["outcome"], rec.verdict.outcome.name());
         assert_eq!(row["class"], rec.class.name());
         for key in [
             "start",

@@ -22,7 +22,7 @@
 //!     ..Scenario::default()
 //! };
 //! let flight = mavguide_scenario::fly(&world, &scenario).unwrap();
-//! assert_eq!(flight.outcome, Outcome::Reached);
+//! assert_eq!(flight.verdict.outcome, Outcome::Reached);
 //! ```
 #![deny(missing_docs)]
 

@@ -51,8 +51,17 @@ fn a_wall_appearing_at_the_edge_of_the_scan_is_escaped() {
         ..mavguide_sensors::DEFAULT_SCAN
     });
     let r = fly(&world, &s).unwrap();
-    assert_eq!(r.outcome, Outcome::Reached, "{:?}", r.collision);
-    assert!(r.min_clearance_m > 0.3, "{}", r.min_clearance_m);
+    assert_eq!(
+        r.verdict.outcome,
+        Outcome::Reached,
+        "{:?}",
+        r.verdict.collision
+    );
+    assert!(
+        r.verdict.min_clearance_m > 0.3,
+        "{}",
+        r.verdict.min_clearance_m
+    );
     // It was the guard that turned it: the first sight of the wall is too late for the path.
     assert!(
         r.transitions.iter().any(|t| t.to.name != "FOLLOW"),
@@ -76,8 +85,17 @@ fn the_6dof_aircraft_is_guarded_by_its_own_turn() {
     let mut s = enhanced((0.0, 0.0), 0.0, (0.0, 120.0));
     s.vehicle = VehicleConfig::Mav6dof(Box::default());
     let r = fly(&world, &s).unwrap();
-    assert_eq!(r.outcome, Outcome::Reached, "{:?}", r.collision);
-    assert!(r.min_clearance_m > 0.3, "{}", r.min_clearance_m);
+    assert_eq!(
+        r.verdict.outcome,
+        Outcome::Reached,
+        "{:?}",
+        r.verdict.collision
+    );
+    assert!(
+        r.verdict.min_clearance_m > 0.3,
+        "{}",
+        r.verdict.min_clearance_m
+    );
 }
 
 /// A flight through a long street of walls, with a map too small for it, goes on flying safely
@@ -100,12 +118,17 @@ fn a_flight_that_fills_its_memory_still_flies_and_says_so() {
         window_cells: 128,
     };
     let r = mavguide_scenario::fly_with_memory(&world, &s, small).unwrap();
-    assert_eq!(r.outcome, Outcome::Reached, "{:?}", r.collision);
+    assert_eq!(
+        r.verdict.outcome,
+        Outcome::Reached,
+        "{:?}",
+        r.verdict.collision
+    );
     let full = r.memory_full_at_s.expect("the memory filled up");
-    assert!(full > 1.0 && full < r.time_s, "{full}");
+    assert!(full > 1.0 && full < r.verdict.time_s, "{full}");
     // The default memory holds the whole street.
     let r = fly(&world, &s).unwrap();
-    assert_eq!(r.outcome, Outcome::Reached);
+    assert_eq!(r.verdict.outcome, Outcome::Reached);
     assert_eq!(r.memory_full_at_s, None);
 }
 
@@ -124,7 +147,7 @@ fn a_scan_of_other_geometry_is_honoured() {
         range_m: 40.0,
     });
     let r = fly(&world, &s).unwrap();
-    assert_eq!(r.outcome, Outcome::Reached);
+    assert_eq!(r.verdict.outcome, Outcome::Reached);
     let scans = r.scans.as_ref().expect("a scan log");
     assert_eq!(scans.geometry.rays, 120);
     assert_eq!(scans.ranges_m.len(), 120 * r.trajectory.len());

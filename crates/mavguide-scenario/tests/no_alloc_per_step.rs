@@ -55,7 +55,7 @@ fn allocations_of(max_time_s: f64, world: &World, vehicle: VehicleConfig) -> usi
     let before = allocations();
     let result = prepared.fly(world).unwrap();
     let after = allocations();
-    assert_eq!(result.collision, None);
+    assert_eq!(result.verdict.collision, None);
     after - before
 }
 

@@ -27,6 +27,8 @@ use mavguide_core::{
 use mavguide_sensors::{SensorConfig, Sensors};
 use mavguide_vehicle::{Pose, Telemetry, Vehicle};
 use mavguide_world::World;
+use serde::ser::{SerializeStruct, Serializer};
+use serde::Serialize;
 
 /// Below this closest approach, a step looks for nearer walls with a bounded R-tree query.
 const CLEARANCE_QUERY_MAX_M: f64 = 50.0;
@@ -129,6 +131,48 @@ pub struct TransitionRecord {
     pub heading: Heading,
 }
 
+/// Step times are `k * dt`: written without the binary-fraction tail (8.100000000000001).
+fn round_micro(t_s: f64) -> f64 {
+    (t_s * 1e6).round() / 1e6
+}
+
+fn micro<S: Serializer>(t_s: &f64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64(round_micro(*t_s))
+}
+
+impl Serialize for Outcome {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+/// `{"t_s", "east", "north", "obstacle"}`.
+impl Serialize for Collision {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_struct("Collision", 4)?;
+        m.serialize_field("t_s", &round_micro(self.t_s))?;
+        m.serialize_field("east", &self.position.east)?;
+        m.serialize_field("north", &self.position.north)?;
+        m.serialize_field("obstacle", &self.obstacle.0)?;
+        m.end()
+    }
+}
+
+/// `{"t_s", "from", "to", "east", "north", "heading_deg"}`, states by name (`from` is `null`
+/// at start-up).
+impl Serialize for TransitionRecord {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_struct("Transition", 6)?;
+        m.serialize_field("t_s", &round_micro(self.t_s))?;
+        m.serialize_field("from", &self.from.map(|l| l.name))?;
+        m.serialize_field("to", self.to.name)?;
+        m.serialize_field("east", &self.position.east)?;
+        m.serialize_field("north", &self.position.north)?;
+        m.serialize_field("heading_deg", &self.heading.degrees())?;
+        m.end()
+    }
+}
+
 /// One simulation step, as the trajectory CSV prints it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
@@ -154,12 +198,15 @@ pub struct Sample {
     pub telemetry: Telemetry,
 }
 
-/// The judged flight.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FlightResult {
+/// How a flight ended and what it measured: the record every view of a run shares (the run
+/// JSON, a batch's rows and summaries, the report), defined once here and serialised once, by
+/// its `Serialize` impl (field names as DESIGN.md's run JSON spells them).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Verdict {
     /// How it ended.
     pub outcome: Outcome,
     /// When it ended, seconds.
+    #[serde(serialize_with = "micro")]
     pub time_s: f64,
     /// Distance flown, metres.
     pub path_length_m: f64,
@@ -169,6 +216,13 @@ pub struct FlightResult {
     pub min_target_distance_m: f64,
     /// The collision, if any.
     pub collision: Option<Collision>,
+}
+
+/// The judged flight.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlightResult {
+    /// How it ended and what it measured.
+    pub verdict: Verdict,
     /// Every state change, the start-up one first.
     pub transitions: Vec<TransitionRecord>,
     /// Every step, when [`SimConfig::record_trajectory`] is set.
@@ -236,12 +290,14 @@ impl FlightResult {
             (Some(f), Some(l)) => (*f, *l),
             _ => {
                 return FlightResult {
-                    outcome,
-                    time_s: 0.0,
-                    path_length_m,
-                    min_clearance_m,
-                    min_target_distance_m,
-                    collision: None,
+                    verdict: Verdict {
+                        outcome,
+                        time_s: 0.0,
+                        path_length_m,
+                        min_clearance_m,
+                        min_target_distance_m,
+                        collision: None,
+                    },
                     transitions,
                     trajectory: samples,
                     scans: None,
@@ -260,12 +316,14 @@ impl FlightResult {
                 .map_or(ObstacleId(0), |(id, _)| id),
         });
         FlightResult {
-            outcome,
-            time_s: last.t_s - first.t_s,
-            path_length_m,
-            min_clearance_m,
-            min_target_distance_m,
-            collision,
+            verdict: Verdict {
+                outcome,
+                time_s: last.t_s - first.t_s,
+                path_length_m,
+                min_clearance_m,
+                min_target_distance_m,
+                collision,
+            },
             transitions,
             trajectory: samples,
             scans: None,
@@ -449,23 +507,9 @@ pub fn fly(
 ) -> FlightResult {
     let cfg = setup.sim;
     let mut sensors = Sensors::new(world, &setup.sensor);
-    let mut scans = match (&setup.sensor, cfg.record_trajectory) {
-        (SensorConfig::Scan(g), true) => Some(ScanLog {
-            geometry: *g,
-            ranges_m: Vec::new(),
-        }),
-        _ => None,
-    };
-    let mut memory_full_at_s = None;
-
-    let mut transitions = Vec::new();
-    let mut trajectory = Vec::new();
-    let mut path_length = 0.0;
+    let mut record = Recording::new(setup);
     let start = vehicle.pose().position;
-    let mut min_clearance = world.nearest_wall(start).map_or(f64::INFINITY, |(_, d)| d);
-    let mut min_target = start.distance(setup.target.position_at(0.0));
-    let mut collision = None;
-    let mut outcome = Outcome::Timeout;
+    let mut measures = Measures::at_start(world, start, setup.target.position_at(0.0));
     let max_steps = ((cfg.max_time_s / cfg.dt_s).round() as u64).min(MAX_STEPS);
     let mut step: u64 = 0;
     let mut t = 0.0;
@@ -473,9 +517,7 @@ pub fn fly(
         let pose = vehicle.pose();
         let target = setup.target.position_at(t);
         let sensing = sensors.sense(pose.position, pose.heading, target);
-        if let (Some(log), Sensing::Scan(scan)) = (&mut scans, &sensing) {
-            log.ranges_m.extend(scan.ranges_m.iter().map(|&r| r as f32));
-        }
+        record.scan(&sensing);
         let out = guidance.step(&GuidanceInput {
             t_s: t,
             position: pose.position,
@@ -485,11 +527,149 @@ pub fn fly(
             target_radius_m: cfg.capture_radius_m,
             sensing,
         });
-        if out.memory_full && memory_full_at_s.is_none() {
-            memory_full_at_s = Some(t);
+        record.step(t, pose, &*vehicle, &out, target);
+        if step >= max_steps {
+            break;
+        }
+        vehicle.advance(out.yaw_rate_cmd, cfg.dt_s);
+        step += 1;
+        t = step as f64 * cfg.dt_s;
+        let target_now = setup.target.position_at(t);
+        measures.step(
+            world,
+            &cfg,
+            pose.position,
+            vehicle.pose().position,
+            t,
+            target_now,
+        );
+        if measures.outcome != Outcome::Timeout {
+            record.end(t, &*vehicle, &out, target_now);
+            break;
+        }
+    }
+    FlightResult {
+        verdict: measures.verdict(t),
+        transitions: record.transitions,
+        trajectory: record.trajectory,
+        scans: record.scans,
+        memory_full_at_s: record.memory_full_at_s,
+        states: guidance.states(),
+    }
+}
+
+/// What the simulator measures and judges along a flight.
+struct Measures {
+    path_length: f64,
+    min_clearance: f64,
+    min_target: f64,
+    collision: Option<Collision>,
+    outcome: Outcome,
+}
+
+impl Measures {
+    fn at_start(world: &World, start: Vec2, target: Vec2) -> Self {
+        Measures {
+            path_length: 0.0,
+            min_clearance: world.nearest_wall(start).map_or(f64::INFINITY, |(_, d)| d),
+            min_target: start.distance(target),
+            collision: None,
+            outcome: Outcome::Timeout,
+        }
+    }
+
+    /// Judges the step from `p0` to `p1`, ending at `t` with the target at `target`: its
+    /// length, the closest approach, a collision (within the collision radius of the step),
+    /// the capture (the target within the capture radius of the step).
+    fn step(&mut self, world: &World, cfg: &SimConfig, p0: Vec2, p1: Vec2, t: f64, target: Vec2) {
+        self.path_length += p0.distance(p1);
+        // Closest approach so far: only walls nearer than it can lower it, so a bounded query
+        // (no allocation) suffices once it is small; far from everything, the nearest wall.
+        let nearer = if self.min_clearance <= CLEARANCE_QUERY_MAX_M {
+            world.closest_wall_to_segment(p1, p1, self.min_clearance)
+        } else {
+            world.nearest_wall(p1)
+        };
+        if let Some((_, d)) = nearer {
+            self.min_clearance = self.min_clearance.min(d);
+        }
+        if let Some((id, d)) = world.closest_wall_to_segment(p0, p1, cfg.collision_radius_m) {
+            self.min_clearance = self.min_clearance.min(d);
+            if d <= cfg.collision_radius_m {
+                self.collision = Some(Collision {
+                    t_s: t,
+                    position: p1,
+                    obstacle: id,
+                });
+                self.outcome = Outcome::Collided;
+            }
+        }
+        let miss = point_segment_distance(target, p0, p1);
+        self.min_target = self.min_target.min(miss);
+        if self.outcome == Outcome::Timeout && miss <= cfg.capture_radius_m {
+            self.outcome = Outcome::Reached;
+        }
+    }
+
+    fn verdict(self, t: f64) -> Verdict {
+        Verdict {
+            outcome: self.outcome,
+            time_s: t,
+            path_length_m: self.path_length,
+            min_clearance_m: self.min_clearance,
+            min_target_distance_m: self.min_target,
+            collision: self.collision,
+        }
+    }
+}
+
+/// What a flight keeps of its steps: the state changes always; every step and scan when the
+/// trajectory is recorded.
+struct Recording {
+    every_step: bool,
+    transitions: Vec<TransitionRecord>,
+    trajectory: Vec<Sample>,
+    scans: Option<ScanLog>,
+    memory_full_at_s: Option<f64>,
+}
+
+impl Recording {
+    fn new(setup: &FlightSetup) -> Self {
+        let every_step = setup.sim.record_trajectory;
+        Recording {
+            every_step,
+            transitions: Vec::new(),
+            trajectory: Vec::new(),
+            scans: match (&setup.sensor, every_step) {
+                (SensorConfig::Scan(g), true) => Some(ScanLog {
+                    geometry: *g,
+                    ranges_m: Vec::new(),
+                }),
+                _ => None,
+            },
+            memory_full_at_s: None,
+        }
+    }
+
+    fn scan(&mut self, sensing: &Sensing<'_>) {
+        if let (Some(log), Sensing::Scan(scan)) = (&mut self.scans, sensing) {
+            log.ranges_m.extend(scan.ranges_m.iter().map(|&r| r as f32));
+        }
+    }
+
+    fn step(
+        &mut self,
+        t: f64,
+        pose: Pose,
+        vehicle: &dyn Vehicle,
+        out: &GuidanceOutput,
+        target: Vec2,
+    ) {
+        if out.memory_full && self.memory_full_at_s.is_none() {
+            self.memory_full_at_s = Some(t);
         }
         if let Some(tr) = out.state_change {
-            transitions.push(TransitionRecord {
+            self.transitions.push(TransitionRecord {
                 t_s: t,
                 from: tr.from,
                 to: tr.to,
@@ -497,70 +677,21 @@ pub fn fly(
                 heading: pose.heading,
             });
         }
-        if cfg.record_trajectory {
-            trajectory.push(sample(t, &*vehicle, &out, target));
-        }
-        if step >= max_steps {
-            break;
-        }
-        vehicle.advance(out.yaw_rate_cmd, cfg.dt_s);
-        step += 1;
-        t = step as f64 * cfg.dt_s;
-        let p1 = vehicle.pose().position;
-        path_length += pose.position.distance(p1);
-        // Closest approach so far: only walls nearer than it can lower it, so a bounded query
-        // (no allocation) suffices once it is small; far from everything, the nearest wall.
-        let nearer = if min_clearance <= CLEARANCE_QUERY_MAX_M {
-            world.closest_wall_to_segment(p1, p1, min_clearance)
-        } else {
-            world.nearest_wall(p1)
-        };
-        if let Some((_, d)) = nearer {
-            min_clearance = min_clearance.min(d);
-        }
-        if let Some((id, d)) =
-            world.closest_wall_to_segment(pose.position, p1, cfg.collision_radius_m)
-        {
-            min_clearance = min_clearance.min(d);
-            if d <= cfg.collision_radius_m {
-                collision = Some(Collision {
-                    t_s: t,
-                    position: p1,
-                    obstacle: id,
-                });
-                outcome = Outcome::Collided;
-            }
-        }
-        let target_now = setup.target.position_at(t);
-        let miss = point_segment_distance(target_now, pose.position, p1);
-        min_target = min_target.min(miss);
-        if outcome == Outcome::Timeout && miss <= cfg.capture_radius_m {
-            outcome = Outcome::Reached;
-        }
-        if outcome != Outcome::Timeout {
-            if cfg.record_trajectory {
-                // The end point, with the last step's command and state (and scan).
-                trajectory.push(sample(t, &*vehicle, &out, target_now));
-                if let Some(log) = &mut scans {
-                    let n = log.geometry.rays as usize;
-                    let last = log.ranges_m.len().saturating_sub(n);
-                    log.ranges_m.extend_from_within(last..);
-                }
-            }
-            break;
+        if self.every_step {
+            self.trajectory.push(sample(t, vehicle, out, target));
         }
     }
-    FlightResult {
-        outcome,
-        time_s: t,
-        path_length_m: path_length,
-        min_clearance_m: min_clearance,
-        min_target_distance_m: min_target,
-        collision,
-        transitions,
-        trajectory,
-        scans,
-        memory_full_at_s,
-        states: guidance.states(),
+
+    /// The end point, with the last step's command and state (and scan).
+    fn end(&mut self, t: f64, vehicle: &dyn Vehicle, out: &GuidanceOutput, target: Vec2) {
+        if !self.every_step {
+            return;
+        }
+        self.trajectory.push(sample(t, vehicle, out, target));
+        if let Some(log) = &mut self.scans {
+            let n = log.geometry.rays as usize;
+            let last = log.ranges_m.len().saturating_sub(n);
+            log.ranges_m.extend_from_within(last..);
+        }
     }
 }

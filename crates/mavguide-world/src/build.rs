@@ -62,9 +62,20 @@ pub(crate) fn build(
             "empty map: no buildings or walls".to_string(),
         ));
     }
-    // The wall count, before anything is built on it.
+    check_wall_count(&features, opts)?;
+    let items = clean_and_validate(&features)?;
+    // Overlapping buildings: candidate pairs from an R-tree of bounding boxes, then geo's
+    // relate (interiors intersecting). Buildings that merely share a wall do not warn.
+    let warnings = overlap_warnings(&items);
+    let walls = make_obstacles(&items, opts)?;
+    Ok((index_and_measure(walls), warnings))
+}
+
+/// Refuses a map that would have more than [`MAX_OBSTACLES`] walls, counted before anything is
+/// built on it.
+fn check_wall_count(features: &[MapFeature], opts: &BuildOptions) -> Result<(), MapError> {
     let mut segments = 0.0;
-    for f in &features {
+    for f in features {
         let chains: Vec<(&[Vec2], bool)> = match &f.geometry {
             MapGeometry::Polygon(rings) => rings.iter().map(|r| (r.as_slice(), true)).collect(),
             MapGeometry::LineString(pts) => vec![(pts.as_slice(), false)],
@@ -91,10 +102,13 @@ pub(crate) fn build(
             }
         )));
     }
+    Ok(())
+}
 
-    // 1. Clean and validate every part.
+/// Every part cleaned (repeated points dropped, rings closed) and validated.
+fn clean_and_validate(features: &[MapFeature]) -> Result<Vec<Item>, MapError> {
     let mut items = Vec::with_capacity(features.len());
-    for f in &features {
+    for f in features {
         let kind = match &f.geometry {
             MapGeometry::Polygon(rings) => {
                 if rings.is_empty() {
@@ -121,99 +135,150 @@ pub(crate) fn build(
             kind,
         });
     }
+    Ok(items)
+}
 
-    // 2. Overlapping buildings: candidate pairs from an R-tree of bounding boxes, then geo's
-    //    relate (interiors intersecting). Buildings that merely share a wall do not warn.
-    let warnings = overlap_warnings(&items);
+/// The obstacles of every part (long walls split, Voronoi vectors at their ends), with the
+/// buildings and what is counted on the way.
+struct Walls {
+    obstacles: Vec<Obstacle>,
+    obstacle_feature: Vec<usize>,
+    buildings: Vec<Building>,
+    walls: usize,
+    rings: usize,
+    holes: usize,
+    inside_corners: usize,
+    outside_corners: usize,
+}
 
-    // 3. Split long walls, compute Voronoi vectors, make the obstacles.
-    let inside_max = 2.0 * PI / 3.0;
-    let outside_min = 4.0 * PI / 3.0;
-    let mut obstacles = Vec::new();
-    let mut obstacle_feature = Vec::new();
-    let mut buildings = Vec::new();
-    let (mut walls, mut rings_n, mut holes) = (0, 0, 0);
-    let (mut inside_corners, mut outside_corners) = (0, 0);
-    let mut count_corner = |o: &Obstacle, end: End| match o.corner(end, inside_max, outside_min) {
-        Corner::Inside => inside_corners += 1,
-        Corner::Outside => outside_corners += 1,
-        Corner::Neither => {}
+fn make_obstacles(items: &[Item], opts: &BuildOptions) -> Result<Walls, MapError> {
+    let mut w = Walls {
+        obstacles: Vec::new(),
+        obstacle_feature: Vec::new(),
+        buildings: Vec::new(),
+        walls: 0,
+        rings: 0,
+        holes: 0,
+        inside_corners: 0,
+        outside_corners: 0,
     };
-    let split = |pts: &[Vec2], closed: bool| match opts.max_segment_m {
-        Some(m) => split_chain(pts, closed, m),
-        None => pts.to_vec(),
-    };
-    for item in &items {
+    for item in items {
         match &item.kind {
-            Kind::Polygon(rings) => {
-                let mut kept = Vec::with_capacity(rings.len());
-                for (r, ring) in rings.iter().enumerate() {
-                    rings_n += 1;
-                    if r > 0 {
-                        holes += 1;
-                    }
-                    let pts = split(&ring.pts, true);
-                    let right = free_on_right(&pts, r > 0);
-                    let v: Vec<Heading> = ring_voronoi(&pts, right).map_err(|k| {
-                        err(
-                            item.feature,
-                            item.part,
-                            Some(r),
-                            format!(
-                                "degenerate corner (no free-space bisector) at east {:.1}, north {:.1}",
-                                pts[k].east, pts[k].north
-                            ),
-                        )
-                    })?;
-                    let n = pts.len();
-                    for k in 0..n {
-                        let o = Obstacle {
-                            a: pts[k],
-                            b: pts[(k + 1) % n],
-                            voronoi_a: v[k],
-                            voronoi_b: v[(k + 1) % n],
-                        };
-                        count_corner(&o, End::A);
-                        obstacles.push(o);
-                        obstacle_feature.push(item.feature);
-                    }
-                    kept.push(ring.pts.clone());
-                }
-                buildings.push(Building {
-                    feature: item.feature,
-                    rings: kept,
-                });
-            }
-            Kind::Line(line) => {
-                walls += 1;
-                let pts = split(&line.pts, false);
-                let v = line_voronoi(&pts);
-                let n = pts.len();
-                for k in 0..n - 1 {
-                    let o = Obstacle {
-                        a: pts[k],
-                        b: pts[k + 1],
-                        voronoi_a: v[k],
-                        voronoi_b: v[k + 1],
-                    };
-                    count_corner(&o, End::A);
-                    if k == n - 2 {
-                        count_corner(&o, End::B);
-                    }
-                    obstacles.push(o);
-                    obstacle_feature.push(item.feature);
-                }
-            }
+            Kind::Polygon(rings) => w.add_polygon(item, rings, opts)?,
+            Kind::Line(line) => w.add_line(item, line, opts),
         }
     }
-    if obstacles.len() > u32::MAX as usize {
+    if w.obstacles.len() > u32::MAX as usize {
         return Err(MapError::whole_map(format!(
             "too many wall segments ({})",
-            obstacles.len()
+            w.obstacles.len()
         )));
     }
+    Ok(w)
+}
 
-    // 4. Indexes and statistics.
+/// A chain with walls longer than the options allow split.
+fn split(pts: &[Vec2], closed: bool, opts: &BuildOptions) -> Vec<Vec2> {
+    match opts.max_segment_m {
+        Some(m) => split_chain(pts, closed, m),
+        None => pts.to_vec(),
+    }
+}
+
+impl Walls {
+    /// Counts the corner at `end` of `o` (the statistics' inside and outside corners: below
+    /// 120 deg and above 240 deg of free space).
+    fn count_corner(&mut self, o: &Obstacle, end: End) {
+        match o.corner(end, 2.0 * PI / 3.0, 4.0 * PI / 3.0) {
+            Corner::Inside => self.inside_corners += 1,
+            Corner::Outside => self.outside_corners += 1,
+            Corner::Neither => {}
+        }
+    }
+
+    fn push(&mut self, o: Obstacle, feature: usize) {
+        self.obstacles.push(o);
+        self.obstacle_feature.push(feature);
+    }
+
+    fn add_polygon(
+        &mut self,
+        item: &Item,
+        rings: &[Chain],
+        opts: &BuildOptions,
+    ) -> Result<(), MapError> {
+        let mut kept = Vec::with_capacity(rings.len());
+        for (r, ring) in rings.iter().enumerate() {
+            self.rings += 1;
+            if r > 0 {
+                self.holes += 1;
+            }
+            let pts = split(&ring.pts, true, opts);
+            let right = free_on_right(&pts, r > 0);
+            let v: Vec<Heading> = ring_voronoi(&pts, right).map_err(|k| {
+                err(
+                    item.feature,
+                    item.part,
+                    Some(r),
+                    format!(
+                        "degenerate corner (no free-space bisector) at east {:.1}, north {:.1}",
+                        pts[k].east, pts[k].north
+                    ),
+                )
+            })?;
+            let n = pts.len();
+            for k in 0..n {
+                let o = Obstacle {
+                    a: pts[k],
+                    b: pts[(k + 1) % n],
+                    voronoi_a: v[k],
+                    voronoi_b: v[(k + 1) % n],
+                };
+                self.count_corner(&o, End::A);
+                self.push(o, item.feature);
+            }
+            kept.push(ring.pts.clone());
+        }
+        self.buildings.push(Building {
+            feature: item.feature,
+            rings: kept,
+        });
+        Ok(())
+    }
+
+    fn add_line(&mut self, item: &Item, line: &Chain, opts: &BuildOptions) {
+        self.walls += 1;
+        let pts = split(&line.pts, false, opts);
+        let v = line_voronoi(&pts);
+        let n = pts.len();
+        for k in 0..n - 1 {
+            let o = Obstacle {
+                a: pts[k],
+                b: pts[k + 1],
+                voronoi_a: v[k],
+                voronoi_b: v[k + 1],
+            };
+            self.count_corner(&o, End::A);
+            if k == n - 2 {
+                self.count_corner(&o, End::B);
+            }
+            self.push(o, item.feature);
+        }
+    }
+}
+
+/// The world of `w`: its indexes and statistics.
+fn index_and_measure(w: Walls) -> World {
+    let Walls {
+        obstacles,
+        obstacle_feature,
+        buildings,
+        walls,
+        rings: rings_n,
+        holes,
+        inside_corners,
+        outside_corners,
+    } = w;
     let bounds = Bounds::of_points(obstacles.iter().flat_map(|o| [o.a, o.b]))
         .expect("a non-empty map has obstacles");
     let lengths = obstacles.iter().map(Obstacle::length);
@@ -241,17 +306,14 @@ pub(crate) fn build(
             .collect(),
     );
     let index = WallIndex::new(&obstacles);
-    Ok((
-        World {
-            obstacles,
-            obstacle_feature,
-            index,
-            buildings,
-            building_index,
-            stats,
-        },
-        warnings,
-    ))
+    World {
+        obstacles,
+        obstacle_feature,
+        index,
+        buildings,
+        building_index,
+        stats,
+    }
 }
 
 fn rect(ring: &[Vec2]) -> Rectangle<[f64; 2]> {

@@ -184,8 +184,8 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
                 path: &r.path,
                 start: r.start.position,
                 target: r.target,
-                outcome: r.outcome,
-                collision: r.collision.map(|c| c.position),
+                outcome: r.verdict.outcome,
+                collision: r.verdict.collision.map(|c| c.position),
             })
             .collect();
         write_picture(path, &a.picture, |opts, format| {
@@ -357,7 +357,7 @@ fn print_batch_table(
         let failures: Vec<_> = b
             .runs
             .iter()
-            .filter(|r| r.outcome != mavguide_sim::Outcome::Reached)
+            .filter(|r| r.verdict.outcome != mavguide_sim::Outcome::Reached)
             .collect();
         // Infeasible runs are listed with their reason, among the failures.
         if failures.is_empty() {
@@ -371,7 +371,7 @@ fn print_batch_table(
         for r in failures {
             let detail = match &r.infeasible {
                 Some(why) => format!("not flown: {why}"),
-                None => format!("after {:.1} s", r.time_s),
+                None => format!("after {:.1} s", r.verdict.time_s),
             };
             outln!(
                 "  run {:>3}: ({:>7.1}, {:>7.1}) -> ({:>7.1}, {:>7.1})  {:<10} {:<22} {detail}",
@@ -380,7 +380,7 @@ fn print_batch_table(
                 r.start.position.north,
                 r.target.east,
                 r.target.north,
-                r.outcome.name(),
+                r.verdict.outcome.name(),
                 r.class.name(),
             );
         }

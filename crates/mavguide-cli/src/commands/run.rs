@@ -87,34 +87,32 @@ pub(super) fn run(a: RunArgs) -> Result<(), Failure> {
     if a.json {
         outln!("{}", report.to_json());
     } else {
-        outln!("outcome: {} after {:.2} s", report.outcome, report.time_s);
-        outln!("path length: {:.1} m", report.path_length_m);
-        outln!(
-            "closest approach to a wall: {:.2} m",
-            report.min_clearance_m
-        );
+        let v = &result.verdict;
+        outln!("outcome: {} after {:.2} s", v.outcome.name(), v.time_s);
+        outln!("path length: {:.1} m", v.path_length_m);
+        outln!("closest approach to a wall: {:.2} m", v.min_clearance_m);
         outln!(
             "closest approach to the target: {:.2} m",
-            report.min_target_distance_m
+            v.min_target_distance_m
         );
-        if let Some(c) = &report.collision {
+        if let Some(c) = &v.collision {
             outln!(
                 "collision: wall {} at ({:.2}, {:.2}), t = {:.2} s",
-                c.obstacle,
-                c.east,
-                c.north,
+                c.obstacle.0,
+                c.position.east,
+                c.position.north,
                 c.t_s
             );
         }
         outln!("transitions:");
-        for t in &report.transitions {
+        for t in &result.transitions {
             outln!(
                 "  {:>7.2} s  ({:>8.2}, {:>8.2})  {} -> {}",
                 t.t_s,
-                t.east,
-                t.north,
-                t.from.unwrap_or("start"),
-                t.to
+                t.position.east,
+                t.position.north,
+                t.from.map_or("start", |s| s.name),
+                t.to.name
             );
         }
     }

@@ -98,14 +98,14 @@ fn load(
         recorded.sim.record_trajectory = true;
         let result = mavguide_scenario::fly(&loaded.world, &recorded)
             .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?;
-        let time = (result.time_s * 1e6).round() / 1e6;
-        if result.outcome.name() != run.outcome || time != run.time_s {
+        let time = (result.verdict.time_s * 1e6).round() / 1e6;
+        if result.verdict.outcome.name() != run.outcome || time != run.time_s {
             return Err(Failure::Input(format!(
                 "{}: the run does not reproduce ({} after {} s recorded, {} after {} s now): another map or map options?",
                 path.display(),
                 run.outcome,
                 run.time_s,
-                result.outcome.name(),
+                result.verdict.outcome.name(),
                 time
             )));
         }
@@ -294,8 +294,8 @@ fn plot_batch(
             path: &r.path,
             start: r.start.position,
             target: r.target,
-            outcome: r.outcome,
-            collision: r.collision.map(|c| c.position),
+            outcome: r.verdict.outcome,
+            collision: r.verdict.collision.map(|c| c.position),
         })
         .collect();
     write_picture(output, picture, |opts, format| {
