@@ -1,6 +1,6 @@
 //! The nonlinear 6-DOF MIT micro air vehicle of R. J. Dailey's 2002 thesis (Appendix A.1,
-//! section 4), with its inner loops, trim and analyses, as specified in
-//! `shared/spec/mav6dof-model.md`.
+//! section 4), with its inner loops, trim and analyses, as specified in the project's model
+//! specification; `docs/aircraft-model.md` restates it and what was measured against it.
 //!
 //! * [`params`]: every number (Table A.1.1 derivatives, geometry, mass, inertias, thrust,
 //!   servo, loop gains, integrator step), defaults = the spec, TOML loading, validation.
@@ -13,6 +13,8 @@
 //! * [`aircraft`]: [`Mav6Dof`], the closed-loop aircraft implementing
 //!   [`mavguide_vehicle::Vehicle`]; the command is a heading rate ψ̇_c, positive right.
 //! * [`analysis`]: trim report, step response, turn capability, open-loop modes.
+//! * [`linear`]: SISO state-space loops: poles, frequency response, margins, root locus.
+//! * [`loops`]: the thesis's four loops (Figures 4.1.2–4.1.5) linearised about trim.
 //!
 //! Deterministic: no randomness, no threads, no clocks.
 //!
@@ -29,6 +31,8 @@ pub mod analysis;
 pub mod control;
 pub mod dynamics;
 pub mod integrator;
+pub mod linear;
+pub mod loops;
 pub mod math;
 pub mod model;
 pub mod params;
@@ -40,5 +44,6 @@ pub use analysis::{
     guidance_turn_capability, modes, step_response, trim_level, turn_capability, Mode, StepReport,
     TrimReport, TurnRow,
 };
+pub use loops::{loops, Loop, LoopReport, LoopsReport};
 pub use model::Model;
 pub use params::{MavParams, ParamError};
