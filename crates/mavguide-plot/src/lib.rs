@@ -5,6 +5,7 @@
 //! | --- | --- | --- |
 //! | [`map_flight`] | the map (buildings filled, walls drawn, optionally the wall segments' endpoints as small circles), one flight over it: start as an open circle, target as a star (a moving target's track dashed, the star where it was at the end), the trajectory, the state numbers 0..4 written at every transition, a collision as an "x" | Figure 3.4.6 (single building, numbered transitions); Figure 5.1.1 with [`PlotOptions::show_endpoints`]; Figures 5.2.2a/b and 5.2.3a/b (a failed run, then the close-up with [`PlotOptions::zoom`]) |
 //! | [`batch_map`] | every run of a batch over the map: reached runs in blue, collided ones in red ending in a red "x", timeouts in orange, starts as stars, a legend with the counts | Figures 5.1.2 and 5.1.4 |
+//! | [`loops_figure`] | per loop, Bode magnitude and phase (open loop dashed, closed loop solid, margins as bars), root locus (open-loop poles x, closed-loop poles stars) and its close-up about the origin | Figures 4.1.2–4.1.5 |
 //! | [`time_series`] | stacked panels sharing the time axis: heading, commanded and actual yaw rate, the automaton's state (step plot, named ticks), clearance to the nearest wall (given the world), and for the 6-DOF aircraft altitude, airspeed and bank | the state and yaw-rate traces of chapters 3 and 4 |
 //!
 //! Maps use the thesis's axes: "Position East (m)" horizontal, "Position North (m)" up, with an
@@ -21,7 +22,10 @@
 //! `path#collision`; in batches `g#runs > path.run.reached|collided|timeout`,
 //! `g#collisions > path.collision`, `g#starts > path.start`, `g#legend`; in time series
 //! `g.panel` with ids `panel-heading`, `panel-yaw-rate`, `panel-state`, `panel-clearance`,
-//! `panel-altitude`, `panel-airspeed`, `panel-bank`. The plotting area `g#plot-area` carries
+//! `panel-altitude`, `panel-airspeed`, `panel-bank`; in loop figures `g#loop-I.loop` per loop with
+//! panels `loop-I-magnitude`, `loop-I-phase`, `loop-I-locus`, `loop-I-closeup`, lines
+//! `path.series.open-loop|closed-loop`, `path.margin.gain|phase` and poles
+//! `path.pole.open-loop|closed-loop` (`data-re`, `data-im`). The plotting area `g#plot-area` carries
 //! `data-extent="W,S,E,N"` (metres) of what is shown. Output is deterministic: the same input
 //! gives the same bytes.
 //!
@@ -54,12 +58,14 @@
 #![deny(missing_docs)]
 
 mod axes;
+mod loops;
 mod map;
 mod raster;
 mod scene;
 mod series;
 mod svg;
 
+pub use loops::{LoopView, LoopsFigure};
 pub use series::{Chart, ChartLine, ChartPanel};
 
 use mavguide_core::Vec2;
@@ -239,6 +245,19 @@ pub fn time_series(
 /// step response against time). `opts.size_px` is the whole picture.
 pub fn chart(chart: &Chart, opts: &PlotOptions, format: Format) -> Result<Vec<u8>, PlotError> {
     let scene = series::chart_scene(chart, opts)?;
+    render(&scene, format)
+}
+
+/// The loop analyses of thesis Figures 4.1.2–4.1.5, one row per loop: Bode magnitude and
+/// phase against log frequency (open loop dashed, closed loop solid, gain and phase margins as
+/// green bars), the root locus (open-loop poles x, closed-loop poles at the chosen gains as
+/// stars) and its close-up within ±1 of the origin. `opts.size_px` is the whole picture.
+pub fn loops_figure(
+    figure: &LoopsFigure,
+    opts: &PlotOptions,
+    format: Format,
+) -> Result<Vec<u8>, PlotError> {
+    let scene = loops::scene(figure, opts)?;
     render(&scene, format)
 }
 

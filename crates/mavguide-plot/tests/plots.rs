@@ -774,3 +774,109 @@ fn a_chart_has_one_panel_per_entry_and_one_line_per_series() {
     };
     assert!(chart(&empty, &PlotOptions::default(), Format::Svg).is_err());
 }
+
+/// L(s) = 2/(s(s+1)(s+2)) drawn as one loop: gain margin 9.54 dB at √2 rad/s.
+fn third_order_loop(with_margins: bool) -> mavguide_plot::LoopView {
+    use std::f64::consts::FRAC_PI_2;
+    let l = |w: f64| {
+        let mag = 2.0 / (w * (w * w + 1.0).sqrt() * (w * w + 4.0).sqrt());
+        let phase = -FRAC_PI_2 - w.atan() - (w / 2.0).atan();
+        (w, 20.0 * mag.log10(), phase.to_degrees())
+    };
+    let omegas: Vec<f64> = (0..=120)
+        .map(|i| 10f64.powf(-2.0 + i as f64 / 30.0))
+        .collect();
+    mavguide_plot::LoopView {
+        title: "Test loop".into(),
+        open_loop: omegas.iter().map(|&w| l(w)).collect(),
+        closed_loop: omegas.iter().map(|&w| (w, 0.0, -10.0 * w)).collect(),
+        gain_margin: with_margins.then_some((2f64.sqrt(), 20.0 * 3f64.log10())),
+        phase_margin: with_margins.then_some((0.75, 32.6)),
+        open_loop_poles: vec![(-2.0, 0.0), (-1.0, 0.0), (0.0, 0.0)],
+        closed_loop_poles: vec![(-2.52, 0.0), (-0.24, 0.86), (-0.24, -0.86)],
+        locus: vec![
+            vec![(-2.0, 0.0), (-2.52, 0.0)],
+            vec![(0.0, 0.0), (-0.24, 0.86)],
+        ],
+    }
+}
+
+#[test]
+fn a_loops_figure_has_bode_locus_and_margins_per_loop() {
+    use mavguide_plot::{loops_figure, LoopsFigure};
+    let fig = LoopsFigure {
+        title: Some("Loops".into()),
+        loops: vec![third_order_loop(true), third_order_loop(false)],
+    };
+    let opts = PlotOptions {
+        size_px: (1200, 900),
+        ..PlotOptions::default()
+    };
+    let svg = svg_text(&loops_figure(&fig, &opts, Format::Svg).unwrap());
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    for i in 0..2 {
+        for part in ["magnitude", "phase", "locus", "closeup"] {
+            assert!(
+                by_id(&doc, &format!("loop-{i}-{part}")).is_some(),
+                "{i} {part}"
+            );
+        }
+    }
+    // Each pole in the locus and in its close-up, for both loops.
+    let poles = |class: &str| {
+        doc.descendants()
+            .filter(|n| has_class(n, "pole") && has_class(n, class))
+            .count()
+    };
+    assert_eq!(poles("open-loop"), 2 * 2 * 3, "x's");
+    assert_eq!(poles("closed-loop"), 2 * 2 * 3, "stars");
+    // Two lines (open and closed loop) in each of the four Bode panels.
+    assert_eq!(count(&doc, "path", "series"), 2 * 2 * 2);
+    // Margins are drawn for the loop that has them only.
+    let margins_in = |i: usize, class: &str| {
+        by_id(&doc, &format!("loop-{i}"))
+            .unwrap()
+            .descendants()
+            .filter(|n| has_class(n, "margin") && has_class(n, class))
+            .collect::<Vec<_>>()
+    };
+    assert!(margins_in(1, "gain").is_empty() && margins_in(1, "phase").is_empty());
+    let gm = margins_in(0, "gain");
+    assert_eq!(gm.len(), 1);
+    // The gain-margin bar stands at √2 rad/s on the log axis (10⁻² … 10² across the panel)
+    // and runs from 0 dB down by the margin.
+    let panel = by_id(&doc, "loop-0-magnitude").unwrap();
+    let clip_ref = panel
+        .descendants()
+        .find_map(|n| n.attribute("clip-path"))
+        .unwrap();
+    let clip_id = clip_ref.trim_start_matches("url(#").trim_end_matches(')');
+    let rect = by_id(&doc, clip_id).unwrap().first_element_child().unwrap();
+    let a = |k: &str| -> f64 { rect.attribute(k).unwrap().parse().unwrap() };
+    let d = gm[0].attribute("d").unwrap();
+    let xy: Vec<f64> = d
+        .split([' ', ',', 'M', 'L'])
+        .filter(|s| !s.is_empty())
+        .map(|s| s.parse().unwrap())
+        .collect();
+    let want_x = a("x") + (2f64.sqrt().log10() + 2.0) / 4.0 * a("width");
+    assert!(
+        (xy[0] - want_x).abs() < 0.02 && (xy[2] - want_x).abs() < 0.02,
+        "{d}"
+    );
+    assert!(xy[3] > xy[1], "the bar goes down from 0 dB: {d}");
+    assert_eq!(gm[0].attribute("data-omega"), Some("1.4142"));
+    assert!(
+        svg.contains("GM 9.5 dB"),
+        "the margin is written beside its bar"
+    );
+
+    let png = decode_png(&loops_figure(&fig, &opts, Format::Png).unwrap());
+    assert_eq!((png.width, png.height), (1200, 900));
+    assert!(png.dark_pixels() > 1000);
+    let none = LoopsFigure {
+        title: None,
+        loops: vec![],
+    };
+    assert!(loops_figure(&none, &opts, Format::Svg).is_err());
+}
