@@ -21,7 +21,7 @@ pub enum Command {
     Batch(BatchArgs),
     /// Validate a map and print its statistics.
     Check(CheckArgs),
-    /// Analyse the 6-DOF aircraft: trim, yaw-rate step, turn capability, open-loop modes.
+    /// Analyse the 6-DOF aircraft: trim, yaw-rate step, turn capability, open-loop modes, loops.
     Analyze(AnalyzeArgs),
     /// Generate maps.
     Gen(GenArgs),
@@ -151,6 +151,20 @@ pub enum AnalyzeWhat {
         /// Airspeed, m/s.
         #[arg(long, default_value_t = 10.0)]
         speed: f64,
+        /// Aircraft.
+        #[command(flatten)]
+        aircraft: AircraftArgs,
+    },
+    /// Figures 4.1.2-4.1.5: the flight-path-angle, altitude, speed and yaw-rate loops
+    /// linearised about level trim at the speed set-point: open- and closed-loop poles, gain
+    /// and phase margins (frequency responses and root loci with --plot).
+    Loops {
+        /// Also draw the Bode diagrams and root loci to FILE.svg/.png.
+        #[arg(long, value_name = "FILE")]
+        plot: Option<PathBuf>,
+        /// The picture's size WxH in pixels (default 1500x1800).
+        #[arg(long, value_name = "WxH", value_parser = parse_size, requires = "plot")]
+        size: Option<(u32, u32)>,
         /// Aircraft.
         #[command(flatten)]
         aircraft: AircraftArgs,

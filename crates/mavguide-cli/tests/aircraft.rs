@@ -204,3 +204,109 @@ fn analyze_rejects_a_bad_speed_with_exit_2() {
     );
     assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
 }
+
+/// Issue 13 §5: `analyze loops --json` has, per loop of Figures 4.1.2-4.1.5, the poles and the
+/// margins.
+#[test]
+fn analyze_loops_reports_poles_and_margins_of_the_four_loops() {
+    let v = json(&["analyze", "loops", "--json"]);
+    assert_eq!(v["speed_mps"], 10.0);
+    let loops = v["loops"].as_array().unwrap();
+    let names: Vec<&str> = loops.iter().map(|l| l["name"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        ["flight_path_angle", "altitude", "speed", "yaw_rate"],
+        "{v:#}"
+    );
+    let figures: Vec<&str> = loops
+        .iter()
+        .map(|l| l["figure"].as_str().unwrap())
+        .collect();
+    assert_eq!(figures, ["4.1.2", "4.1.3", "4.1.4", "4.1.5"]);
+    let re = |p: &serde_json::Value| p["re"].as_f64().unwrap();
+    for l in loops {
+        for key in ["break_point", "output", "controller", "gain_units"] {
+            assert!(l[key].is_string(), "{key}: {l:#}");
+        }
+        assert!(l["gain"].as_f64().unwrap() > 0.0);
+        let ol = l["open_loop_poles"].as_array().unwrap();
+        let cl = l["closed_loop_poles"].as_array().unwrap();
+        assert!(!ol.is_empty() && ol.len() == cl.len(), "{l:#}");
+        for p in ol.iter().chain(cl) {
+            for key in ["re", "im", "wn_rps"] {
+                assert!(p[key].is_number(), "{key}: {p}");
+            }
+        }
+        // The thesis's controller is stable at its gains.
+        assert!(cl.iter().all(|p| re(p) < 0.0), "{l:#}");
+        let m = &l["margins"];
+        let pm = m["phase_margin_deg"].as_f64().unwrap();
+        assert!(
+            pm > 30.0 && m["gain_crossover_rps"].as_f64().unwrap() > 0.0,
+            "{m:#}"
+        );
+        assert!(m["gain_crossovers"].is_array() && m["phase_crossovers"].is_array());
+        // Bulky series stay out of the JSON.
+        assert!(l.get("frequency_response").is_none() && l.get("root_locus").is_none());
+        if l["name"] == "speed" {
+            // Its phase tends to −180° without reaching it: no gain margin to report.
+            assert!(m["gain_margin_db"].is_null(), "{m:#}");
+        } else {
+            assert!(m["gain_margin_db"].as_f64().unwrap() > 6.0, "{m:#}");
+            assert!(m["phase_crossover_rps"].as_f64().unwrap() > 0.0);
+        }
+    }
+    let all = v["closed_loop_poles"].as_array().unwrap();
+    assert_eq!(all.len(), 13);
+    assert!(all.iter().all(|p| re(p) < 0.0));
+    // The text summary names the loops and their margins.
+    let out = ok(&["analyze", "loops"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    for want in [
+        "Flight-path angle",
+        "Altitude",
+        "Speed",
+        "Yaw rate",
+        "gain margin",
+        "phase margin",
+    ] {
+        assert!(text.contains(want), "{want}: {text}");
+    }
+}
+
+#[test]
+fn analyze_loops_draws_figures_4_1_2_to_4_1_5() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("loops.png");
+    let svg = dir.path().join("loops.svg");
+    ok(&[
+        "analyze",
+        "loops",
+        "--plot",
+        png.to_str().unwrap(),
+        "--size",
+        "900x1000",
+    ]);
+    ok(&["analyze", "loops", "--plot", svg.to_str().unwrap()]);
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+    // IHDR: width and height, big-endian, at bytes 16..24.
+    assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 900);
+    assert_eq!(u32::from_be_bytes(bytes[20..24].try_into().unwrap()), 1000);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for i in 0..4 {
+        for part in ["magnitude", "phase", "locus", "closeup"] {
+            assert!(
+                text.contains(&format!("id=\"loop-{i}-{part}\"")),
+                "{i} {part}"
+            );
+        }
+    }
+    assert!(text.contains("Figure 4.1.5") && text.contains("GM 17.2 dB"));
+    // A picture it cannot write is refused before any work, and nothing is written.
+    let bad = dir.path().join("loops.txt");
+    let out = mavguide(&["analyze", "loops", "--plot", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains(".svg or .png"));
+    assert!(!bad.exists());
+}

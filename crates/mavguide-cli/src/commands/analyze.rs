@@ -1,5 +1,7 @@
-//! `mavguide analyze`: the 6-DOF aircraft's trim, step response, turn capability and modes.
+//! `mavguide analyze`: the 6-DOF aircraft's trim, step response, turn capability, modes and
+//! loops.
 
+use super::outputs::{self, Kind, Output};
 use super::{print_json, write_picture};
 use crate::args::{AircraftArgs, AnalyzeArgs, AnalyzeWhat, PictureArgs};
 use crate::Failure;
@@ -128,6 +130,33 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
                 }
             }
         }
+        AnalyzeWhat::Loops {
+            plot,
+            size,
+            aircraft,
+        } => {
+            let inputs: Vec<&Path> = aircraft.params.iter().map(|p| p.as_path()).collect();
+            if let Some(path) = &plot {
+                outputs::check(
+                    &inputs,
+                    &[Output {
+                        path,
+                        flag: "--plot",
+                        kind: Kind::Picture,
+                    }],
+                )?;
+            }
+            let p = aircraft_params(&aircraft)?;
+            let r = mavguide_mav6dof::loops(&p).map_err(bad)?;
+            if let Some(path) = &plot {
+                write_loops_plot(path, &r, size)?;
+            }
+            if aircraft.json {
+                print_json(&r);
+            } else {
+                print_loops(&r);
+            }
+        }
     }
     Ok(())
 }
@@ -196,5 +225,109 @@ fn write_turn_plot(path: &Path, rows: &[mavguide_mav6dof::TurnRow]) -> Result<()
     };
     write_picture(path, &PictureArgs::default(), |opts, format| {
         mavguide_plot::chart(&chart, opts, format)
+    })
+}
+
+/// `analyze loops` without `--json`: per loop its break point, margins and poles.
+fn print_loops(r: &mavguide_mav6dof::LoopsReport) {
+    let pole = |p: &mavguide_mav6dof::linear::Pole| {
+        if p.im == 0.0 {
+            format!("{:.3}", p.re)
+        } else {
+            format!("{:.3}{:+.3}i", p.re, p.im)
+        }
+    };
+    // One of each conjugate pair (im >= 0).
+    let poles = |v: &[mavguide_mav6dof::linear::Pole]| {
+        v.iter()
+            .filter(|p| p.im >= 0.0)
+            .map(pole)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let opt = |v: Option<f64>, unit: &str, w: Option<f64>| match (v, w) {
+        (Some(v), Some(w)) => format!("{v:.1} {unit} at {w:.3} rad/s"),
+        _ => "infinite (no crossover)".to_owned(),
+    };
+    outln!(
+        "loops about level trim at {:.2} m/s (conjugate pairs shown once):",
+        r.speed_mps
+    );
+    for l in &r.loops {
+        outln!(
+            "{} (Figure {}): broken at {}, output {}",
+            l.name.title(),
+            l.figure,
+            l.break_point,
+            l.output
+        );
+        outln!(
+            "  controller      {}, gain {} {}",
+            l.controller,
+            l.gain,
+            l.gain_units
+        );
+        let m = &l.margins;
+        outln!(
+            "  gain margin     {}",
+            opt(m.gain_margin_db, "dB", m.phase_crossover_rps)
+        );
+        outln!(
+            "  phase margin    {}",
+            opt(m.phase_margin_deg, "deg", m.gain_crossover_rps)
+        );
+        outln!("  open-loop poles   {}", poles(&l.open_loop_poles));
+        outln!("  closed-loop poles {}", poles(&l.closed_loop_poles));
+    }
+    outln!("all four loops closed: {}", poles(&r.closed_loop_poles));
+}
+
+/// Figures 4.1.2-4.1.5: per loop, Bode diagram, root locus and its close-up.
+fn write_loops_plot(
+    path: &Path,
+    r: &mavguide_mav6dof::LoopsReport,
+    size: Option<(u32, u32)>,
+) -> Result<(), Failure> {
+    use mavguide_plot::{LoopView, LoopsFigure};
+    let bode = |v: &[mavguide_mav6dof::linear::FrequencyPoint]| {
+        v.iter()
+            .map(|p| (p.omega_rps, p.magnitude_db, p.phase_deg))
+            .collect()
+    };
+    let pts = |v: &[mavguide_mav6dof::linear::Pole]| v.iter().map(|p| (p.re, p.im)).collect();
+    let figure = LoopsFigure {
+        title: Some(format!(
+            "Loops about level trim at {:.0} m/s (thesis Figures 4.1.2-4.1.5)",
+            r.speed_mps
+        )),
+        loops: r
+            .loops
+            .iter()
+            .map(|l| LoopView {
+                title: format!(
+                    "{} (Figure {}): L from {} to {}, gain {} {}",
+                    l.name.title(),
+                    l.figure,
+                    l.break_point,
+                    l.output,
+                    l.gain,
+                    l.gain_units
+                ),
+                open_loop: bode(&l.frequency_response),
+                closed_loop: bode(&l.closed_loop_response),
+                gain_margin: l.margins.phase_crossover_rps.zip(l.margins.gain_margin_db),
+                phase_margin: l.margins.gain_crossover_rps.zip(l.margins.phase_margin_deg),
+                open_loop_poles: pts(&l.open_loop_poles),
+                closed_loop_poles: pts(&l.closed_loop_poles),
+                locus: l.root_locus.branches.clone(),
+            })
+            .collect(),
+    };
+    let picture = PictureArgs {
+        size: Some(size.unwrap_or((1500, 1800))),
+        ..PictureArgs::default()
+    };
+    write_picture(path, &picture, |opts, format| {
+        mavguide_plot::loops_figure(&figure, opts, format)
     })
 }
