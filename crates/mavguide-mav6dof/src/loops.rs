@@ -22,9 +22,9 @@
 //! convention, see [`crate::linear`]); closing it at the chosen gains is L's loop at k = 1. The
 //! longitudinal loops use the longitudinal states (u, w, q, θ; then h; then δm), the yaw loop
 //! the lateral ones (v, p, r, φ, δr, δ̇r) and the PI's integrator: in symmetric level flight the
-//! two sets are decoupled, and a state a loop neither moves nor sees (the motor for the
-//! elevator, altitude for the γ loop alone) is left out of that loop so that its poles are the
-//! transfer function's. [`LoopsReport::closed_loop_poles`] is the whole aircraft with all four
+//! two sets are decoupled, and a state the loop's input does not move (the motor, under the
+//! elevator) or that nothing in the loop sees (altitude, under the γ loop alone) is left out of
+//! that loop so that its poles are the transfer function's. [`LoopsReport::closed_loop_poles`] is the whole aircraft with all four
 //! loops closed, coupling terms included.
 
 use nalgebra::{DMatrix, DVector};
