@@ -14,7 +14,7 @@
 //!   [`mavguide_vehicle::Vehicle`]; the command is a heading rate ψ̇_c, positive right.
 //! * [`analysis`]: trim report, step response, turn capability, open-loop modes.
 //! * [`linear`]: SISO state-space loops: poles, frequency response, margins, root locus.
-//! * [`loops`]: the thesis's four loops (Figures 4.1.2–4.1.5) linearised about trim.
+//! * [`mod@loops`]: the thesis's four loops (Figures 4.1.2–4.1.5) linearised about trim.
 //!
 //! Deterministic: no randomness, no threads, no clocks.
 //!
