@@ -188,6 +188,8 @@ impl std::error::Error for PlotError {}
 /// One run of a batch (Figures 5.1.2 / 5.1.4).
 #[derive(Clone, Debug)]
 pub struct BatchRunView<'a> {
+    /// The run's number in its batch, the runs CSV's `index`: written at a failed run's end.
+    pub index: usize,
     /// The positions flown (any sampling; at least the start and the end).
     pub path: &'a [Vec2],
     /// Where it started: a star.

@@ -20,6 +20,16 @@ const TIMEOUT: Rgb = Rgb(0xff, 0x8c, 0x00);
 /// Starts the judge found infeasible (not flown).
 const INFEASIBLE: Rgb = Rgb(0x9c, 0xa3, 0xaf);
 const FONT: f64 = 13.0;
+/// Leader lines from displaced labels to their points.
+const LEADER: Rgb = Rgb(0x4b, 0x55, 0x63);
+
+/// Half the width and height of the box a label of digits takes, its halo included.
+fn label_half_size(text: &str, size: f64) -> (f64, f64) {
+    (
+        0.5 * crate::raster::text_width(text, size) + 2.0,
+        0.36 * size + 2.0,
+    )
+}
 
 /// Extent W, S, E, N of some points, with a margin of 5 % of the larger side (at least 2 m).
 fn extent_of(points: impl IntoIterator<Item = Vec2>) -> (f64, f64, f64, f64) {
@@ -322,30 +332,32 @@ pub(crate) fn flight_scene(
         Style::stroke(TRAJECTORY, 1.6),
     ));
 
-    // State numbers at every transition (Figure 3.4.6), beside the path on its left.
+    // State numbers at every transition (Figure 3.4.6): beside the point, on the path's left
+    // if that is clear, else the first of a few places around it clear of walls, buildings
+    // and the labels before it, with a leader line when that is further out.
     let mut labels = Vec::new();
-    let mut placed: Vec<(f64, f64)> = Vec::new();
+    let mut placer = LabelPlacer::new(world, &f);
     for tr in flight.transitions {
         let (x, y) = pt(&f, tr.position);
         let h = tr.heading.radians();
-        let (nx, ny) = (-h.cos(), -h.sin());
+        // On screen (y down): ahead along the heading, left of it.
+        let (ax, ay) = (h.sin(), -h.cos());
+        let (lx, ly) = (-h.cos(), -h.sin());
+        let d = std::f64::consts::FRAC_1_SQRT_2;
+        let dirs = [
+            (lx, ly),
+            (-lx, -ly),
+            (d * (lx + ax), d * (ly + ay)),
+            (d * (lx - ax), d * (ly - ay)),
+            (d * (ax - lx), d * (ay - ly)),
+            (-d * (lx + ax), -d * (ly + ay)),
+            (ax, ay),
+            (-ax, -ay),
+        ];
         let size = 15.0;
-        // Beside the path on its left; pushed further out while it would cover a label
-        // already placed (transitions a step or two apart).
-        let mut off = 13.0;
-        let (mut cx, mut cy) = (x + off * nx, y + off * ny);
-        for _ in 0..4 {
-            if !placed
-                .iter()
-                .any(|&(px, py): &(f64, f64)| (px - cx).abs() < 10.0 && (py - cy).abs() < 13.0)
-            {
-                break;
-            }
-            off += 12.0;
-            (cx, cy) = (x + off * nx, y + off * ny);
-        }
-        placed.push((cx, cy));
-        let (lx, ly) = (cx, cy + 0.36 * size);
+        let text = tr.to.number.to_string();
+        let half = label_half_size(&text, size);
+        let placed = placer.place((x, y), half, &dirs);
         labels.push(Node::shape(
             Attrs::class("transition-point"),
             Shape::Circle {
@@ -355,7 +367,15 @@ pub(crate) fn flight_scene(
             },
             Style::fill(Rgb::BLACK),
         ));
-        let mut t = Text::new(lx, ly, tr.to.number.to_string(), size, Anchor::Middle);
+        if placed.displaced {
+            labels.push(leader(
+                Attrs::class("leader").data("t", format!("{:.3}", tr.t_s)),
+                (x, y),
+                &placed.bbox,
+            ));
+        }
+        let (cx, cy) = placed.bbox.center();
+        let mut t = Text::new(cx, cy + 0.36 * size, text, size, Anchor::Middle);
         t.halo = true;
         labels.push(Node::text(
             Attrs::class("state-label")
@@ -448,6 +468,76 @@ fn outcome_style(o: Outcome) -> (Rgb, f64, &'static str) {
     }
 }
 
+/// Every failed run's number (its `index`) where it failed: at its collision, or at the end of
+/// its path (a timeout's last point, also marked with a dot), placed clear of walls and of
+/// each other as the transition labels are, in the order of the runs' numbers.
+fn failure_labels(world: &World, f: &Frame, runs: &[BatchRunView]) -> Vec<Node> {
+    let mut failed: Vec<(&BatchRunView, Vec2)> = runs
+        .iter()
+        .filter(|r| matches!(r.outcome, Outcome::Collided | Outcome::Timeout))
+        .filter_map(|r| {
+            let end = match r.outcome {
+                Outcome::Collided => r.collision.or_else(|| r.path.last().copied()),
+                _ => r.path.last().copied(),
+            };
+            end.filter(|p| p.is_finite()).map(|p| (r, p))
+        })
+        .collect();
+    failed.sort_by_key(|(r, _)| r.index);
+    let d = std::f64::consts::FRAC_1_SQRT_2;
+    // Up-right first, then round the point.
+    let dirs = [
+        (d, -d),
+        (1.0, 0.0),
+        (0.0, -1.0),
+        (d, d),
+        (-d, -d),
+        (-1.0, 0.0),
+        (0.0, 1.0),
+        (-d, d),
+    ];
+    let mut placer = LabelPlacer::new(world, f);
+    let mut out = Vec::new();
+    let size = FONT - 1.0;
+    for (r, p) in failed {
+        let (x, y) = pt(f, p);
+        let (colour, _, name) = outcome_style(r.outcome);
+        let run = r.index.to_string();
+        if r.outcome == Outcome::Timeout {
+            out.push(Node::shape(
+                Attrs::class("timeout-end").data("run", &run),
+                Shape::Circle {
+                    cx: x,
+                    cy: y,
+                    r: 2.6,
+                },
+                Style::fill(colour),
+            ));
+        }
+        let placed = placer.place((x, y), label_half_size(&run, size), &dirs);
+        if placed.displaced {
+            out.push(leader(
+                Attrs::class("leader").data("run", &run),
+                (x, y),
+                &placed.bbox,
+            ));
+        }
+        let (cx, cy) = placed.bbox.center();
+        let mut t = Text::new(cx, cy + 0.36 * size, &run, size, Anchor::Middle);
+        t.halo = true;
+        t.color = colour;
+        out.push(Node::text(
+            Attrs::class("run-index")
+                .data("run", &run)
+                .data("outcome", name)
+                .data("east", fmt_m(p.east))
+                .data("north", fmt_m(p.north)),
+            t,
+        ));
+    }
+    out
+}
+
 pub(crate) fn batch_scene(
     world: &World,
     runs: &[BatchRunView],
@@ -480,6 +570,7 @@ pub(crate) fn batch_scene(
     });
     for &i in &order {
         let r = &runs[i];
+        let run = r.index.to_string();
         let (c, w, name) = outcome_style(r.outcome);
         let pts: Vec<(f64, f64)> = r
             .path
@@ -489,7 +580,7 @@ pub(crate) fn batch_scene(
             .collect();
         paths.push(Node::shape(
             Attrs::class(format!("run {name}"))
-                .data("run", i.to_string())
+                .data("run", &run)
                 .data("outcome", name),
             polyline(decimate(&pts, 0.5)),
             Style::stroke(c, w),
@@ -503,7 +594,7 @@ pub(crate) fn batch_scene(
             let (x, y) = pt(&f, p);
             xs.push(Node::shape(
                 Attrs::class("collision")
-                    .data("run", i.to_string())
+                    .data("run", &run)
                     .data("east", fmt_m(p.east))
                     .data("north", fmt_m(p.north)),
                 cross(x, y, 6.0),
@@ -511,7 +602,7 @@ pub(crate) fn batch_scene(
             ));
         }
     }
-    for (i, r) in runs.iter().enumerate() {
+    for r in runs {
         let (x, y) = pt(&f, r.start);
         let infeasible = r.outcome == Outcome::Infeasible;
         starts.push(Node::shape(
@@ -520,7 +611,7 @@ pub(crate) fn batch_scene(
             } else {
                 "start"
             })
-            .data("run", i.to_string())
+            .data("run", r.index.to_string())
             .data("east", fmt_m(r.start.east))
             .data("north", fmt_m(r.start.north)),
             star(x, y, 6.0),
@@ -530,6 +621,10 @@ pub(crate) fn batch_scene(
     layers.push(Node::group(Attrs::id("runs"), paths));
     layers.push(Node::group(Attrs::id("starts"), starts));
     layers.push(Node::group(Attrs::id("collisions"), xs));
+    layers.push(Node::group(
+        Attrs::id("failure-labels"),
+        failure_labels(world, &f, runs),
+    ));
     scene.nodes.push(Node::clipped(
         Attrs::id("plot-area").data("extent", extent_attr(&f)),
         clip,
@@ -595,4 +690,390 @@ pub(crate) fn batch_scene(
         key_line(items, f.px.x, top - 12.0),
     ));
     Ok(scene)
+}
+
+/// A label's box on screen, pixels (y down).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct LabelBox {
+    pub x0: f64,
+    pub y0: f64,
+    pub x1: f64,
+    pub y1: f64,
+}
+
+impl LabelBox {
+    fn about(cx: f64, cy: f64, hw: f64, hh: f64) -> Self {
+        LabelBox {
+            x0: cx - hw,
+            y0: cy - hh,
+            x1: cx + hw,
+            y1: cy + hh,
+        }
+    }
+    fn center(&self) -> (f64, f64) {
+        ((self.x0 + self.x1) / 2.0, (self.y0 + self.y1) / 2.0)
+    }
+    fn overlaps(&self, o: &LabelBox) -> bool {
+        self.x0 < o.x1 && o.x0 < self.x1 && self.y0 < o.y1 && o.y0 < self.y1
+    }
+    fn inside(&self, r: &Rect) -> bool {
+        self.x0 >= r.x && self.y0 >= r.y && self.x1 <= r.x + r.w && self.y1 <= r.y + r.h
+    }
+    /// The point of the box's outline nearest `(x, y)` (the point itself if inside).
+    fn nearest(&self, x: f64, y: f64) -> (f64, f64) {
+        (x.clamp(self.x0, self.x1), y.clamp(self.y0, self.y1))
+    }
+}
+
+/// Whether the segment `a`-`b` meets the box (Liang-Barsky clipping).
+pub(crate) fn segment_meets_box(a: (f64, f64), b: (f64, f64), r: &LabelBox) -> bool {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.0 - r.x0),
+        (dx, r.x1 - a.0),
+        (-dy, a.1 - r.y0),
+        (dy, r.y1 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                if t > t1 {
+                    return false;
+                }
+                t0 = t0.max(t);
+            } else {
+                if t < t0 {
+                    return false;
+                }
+                t1 = t1.min(t);
+            }
+        }
+    }
+    true
+}
+
+/// Distances, pixels, from a point to the near edge of its label: the first is "beside the
+/// point"; a label any further out is displaced and gets a leader line to its point.
+const LABEL_GAPS: [f64; 6] = [4.0, 14.0, 28.0, 46.0, 70.0, 100.0];
+
+/// Where a label went.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Placement {
+    /// The label's box.
+    pub bbox: LabelBox,
+    /// Further out than beside the point: draw a leader line.
+    pub displaced: bool,
+}
+
+/// Places labels near their points, clear of the map's walls and buildings, of the labels it
+/// placed before and of the plot area's edge, when it can.
+pub(crate) struct LabelPlacer<'a> {
+    world: &'a World,
+    f: &'a Frame,
+    placed: Vec<LabelBox>,
+}
+
+impl<'a> LabelPlacer<'a> {
+    pub(crate) fn new(world: &'a World, f: &'a Frame) -> Self {
+        LabelPlacer {
+            world,
+            f,
+            placed: Vec::new(),
+        }
+    }
+
+    /// The map point under the pixel `(x, y)`.
+    fn metres(&self, x: f64, y: f64) -> Vec2 {
+        let f = self.f;
+        Vec2::new(
+            f.x0 + (x - f.px.x) / f.px.w * (f.x1 - f.x0),
+            f.y0 + (f.px.y + f.px.h - y) / f.px.h * (f.y1 - f.y0),
+        )
+    }
+
+    /// Whether the box meets a wall (its stroke included) or lies in a building.
+    fn on_map(&self, b: &LabelBox) -> bool {
+        let grown = LabelBox {
+            x0: b.x0 - 1.5,
+            y0: b.y0 - 1.5,
+            x1: b.x1 + 1.5,
+            y1: b.y1 + 1.5,
+        };
+        let (cx, cy) = grown.center();
+        let centre = self.metres(cx, cy);
+        if self.world.contains(centre).is_some() {
+            return true;
+        }
+        let mpp = (self.f.x1 - self.f.x0) / self.f.px.w;
+        let half = 0.5 * (grown.x1 - grown.x0).max(grown.y1 - grown.y0) * mpp;
+        self.world
+            .candidates_within(centre, half)
+            .any(|(_, o)| segment_meets_box(pt(self.f, o.a), pt(self.f, o.b), &grown))
+    }
+
+    /// A box of half-sizes `(hw, hh)` for the point `(x, y)`: along each direction of `dirs`
+    /// (unit vectors on screen, in order of preference) at each of [`LABEL_GAPS`] in turn, the
+    /// first clear of walls, buildings, earlier labels and the plot area's edge; failing that,
+    /// the first clear of the map, then of the edge; failing that, beside the point along the
+    /// first direction. The box is remembered for the next labels.
+    pub(crate) fn place(
+        &mut self,
+        (x, y): (f64, f64),
+        (hw, hh): (f64, f64),
+        dirs: &[(f64, f64)],
+    ) -> Placement {
+        let candidates: Vec<Placement> = LABEL_GAPS
+            .iter()
+            .enumerate()
+            .flat_map(|(k, &gap)| {
+                dirs.iter().map(move |&(dx, dy)| {
+                    // From the centre to the box's edge along the direction.
+                    let to_edge = (hw / dx.abs().max(1e-9)).min(hh / dy.abs().max(1e-9));
+                    let r = gap + to_edge;
+                    Placement {
+                        bbox: LabelBox::about(x + r * dx, y + r * dy, hw, hh),
+                        displaced: k > 0,
+                    }
+                })
+            })
+            .collect();
+        let area = self.f.px;
+        let free = |p: &Placement| !self.placed.iter().any(|q| q.overlaps(&p.bbox));
+        let chosen = candidates
+            .iter()
+            .find(|p| p.bbox.inside(&area) && free(p) && !self.on_map(&p.bbox))
+            .or_else(|| {
+                candidates
+                    .iter()
+                    .find(|p| p.bbox.inside(&area) && !self.on_map(&p.bbox))
+            })
+            .or_else(|| candidates.iter().find(|p| p.bbox.inside(&area)))
+            .copied()
+            .unwrap_or(candidates[0]);
+        self.placed.push(chosen.bbox);
+        chosen
+    }
+}
+
+/// A thin line from a displaced label to its point.
+fn leader(attrs: Attrs, point: (f64, f64), b: &LabelBox) -> Node {
+    let (ex, ey) = b.nearest(point.0, point.1);
+    // Stop short of the point's own marker.
+    let (dx, dy) = (ex - point.0, ey - point.1);
+    let len = dx.hypot(dy).max(1e-9);
+    let start = (point.0 + 2.5 * dx / len, point.1 + 2.5 * dy / len);
+    Node::shape(
+        attrs,
+        polyline(vec![start, (ex, ey)]),
+        Style::stroke(LEADER, 0.8),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Node;
+    use mavguide_core::{Heading, State};
+    use mavguide_sim::{Sample, TransitionRecord};
+    use mavguide_world::{BuildOptions, MapFeature, MapGeometry};
+
+    fn square(w: f64, s: f64, e: f64, n: f64) -> MapGeometry {
+        MapGeometry::Polygon(vec![vec![
+            Vec2::new(w, s),
+            Vec2::new(e, s),
+            Vec2::new(e, n),
+            Vec2::new(w, n),
+        ]])
+    }
+
+    /// Every node of the scene, depth first.
+    fn all(nodes: &[Node]) -> Vec<&Node> {
+        let mut out = Vec::new();
+        for n in nodes {
+            out.push(n);
+            if let Node::Group { children, .. } = n {
+                out.extend(all(children));
+            }
+        }
+        out
+    }
+
+    fn has_class(n: &Node, c: &str) -> bool {
+        let a = match n {
+            Node::Group { attrs, .. } | Node::Shape { attrs, .. } | Node::Text { attrs, .. } => {
+                attrs
+            }
+        };
+        a.class
+            .as_deref()
+            .is_some_and(|v| v.split(' ').any(|x| x == c))
+    }
+
+    /// The box a state label's glyphs take, as the placer sized it.
+    fn label_box(t: &Text) -> LabelBox {
+        let (hw, hh) = label_half_size(&t.text, t.size);
+        LabelBox::about(t.x, t.y - 0.36 * t.size, hw, hh)
+    }
+
+    /// Walls (pixels) and label boxes of a flight's scene, and its leader lines.
+    fn labels_of(world: &World, t: &[TransitionRecord]) -> (Vec<LabelBox>, Vec<Vec<(f64, f64)>>) {
+        let samples: Vec<Sample> = t
+            .iter()
+            .map(|tr| Sample {
+                t_s: tr.t_s,
+                position: tr.position,
+                heading: tr.heading,
+                yaw_rate_cmd: Default::default(),
+                yaw_rate: Default::default(),
+                state: tr.to,
+                processing: None,
+                heading_cmd: None,
+                target: Vec2::new(0.0, 15.0),
+                telemetry: Default::default(),
+            })
+            .collect();
+        let target = TargetTrack::Fixed(Vec2::new(0.0, 15.0));
+        let flight = FlightView {
+            samples: &samples,
+            transitions: t,
+            collision: None,
+            target: &target,
+            label: None,
+            states: &mavguide_core::THESIS_STATES,
+        };
+        // 784 px for 40 m: 19.6 px a metre.
+        let opts = PlotOptions {
+            zoom: Some((-20.0, -20.0, 20.0, 20.0)),
+            ..PlotOptions::default()
+        };
+        let scene = flight_scene(world, &flight, &opts).unwrap();
+        let nodes = all(&scene.nodes);
+        let boxes = nodes
+            .iter()
+            .filter(|n| has_class(n, "state-label"))
+            .map(|n| match n {
+                Node::Text { text, .. } => label_box(text),
+                _ => panic!("a state label is text"),
+            })
+            .collect();
+        let leaders = nodes
+            .iter()
+            .filter(|n| has_class(n, "leader"))
+            .map(|n| match n {
+                Node::Shape {
+                    shape: Shape::Path { subpaths, .. },
+                    ..
+                } => subpaths[0].clone(),
+                _ => panic!("a leader is a path"),
+            })
+            .collect();
+        (boxes, leaders)
+    }
+
+    fn transition(t: f64, p: Vec2) -> TransitionRecord {
+        TransitionRecord {
+            t_s: t,
+            from: None,
+            to: State::MaxTurn.label(),
+            position: p,
+            heading: Heading::NORTH,
+        }
+    }
+
+    #[test]
+    fn a_label_next_to_a_wall_moves_off_it_with_a_leader() {
+        // A street 0.5 m wide (10 px, narrower than a label) between two 2 m blocks, the
+        // transition in it: beside the point every side is wall or building.
+        let features = vec![
+            MapFeature {
+                index: 0,
+                part: 0,
+                geometry: square(-2.25, -1.0, -0.25, 1.0),
+            },
+            MapFeature {
+                index: 1,
+                part: 0,
+                geometry: square(0.25, -1.0, 2.25, 1.0),
+            },
+        ];
+        let (world, _) = World::build(features, &BuildOptions::default()).unwrap();
+        let at = Vec2::new(0.0, 0.0);
+        let (boxes, leaders) = labels_of(&world, &[transition(1.0, at)]);
+        assert_eq!(boxes.len(), 1);
+        let b = boxes[0];
+        let opts = PlotOptions {
+            zoom: Some((-20.0, -20.0, 20.0, 20.0)),
+            ..PlotOptions::default()
+        };
+        let f = map_frame((900.0, 900.0), 46.0, opts.zoom.unwrap()).unwrap();
+        for o in world.obstacles() {
+            assert!(
+                !segment_meets_box(pt(&f, o.a), pt(&f, o.b), &b),
+                "label {b:?} on wall {o:?}"
+            );
+        }
+        let (cx, cy) = b.center();
+        let mpp = (f.x1 - f.x0) / f.px.w;
+        let centre = Vec2::new(
+            f.x0 + (cx - f.px.x) * mpp,
+            f.y0 + (f.px.y + f.px.h - cy) * mpp,
+        );
+        assert_eq!(world.contains(centre), None, "label inside a building");
+        // Displaced, so a leader joins the label to the point.
+        let (px, py) = pt(&f, at);
+        assert_eq!(leaders.len(), 1, "one leader");
+        let l = &leaders[0];
+        let (s, e) = (l[0], l[l.len() - 1]);
+        assert!(
+            (s.0 - px).hypot(s.1 - py) < 4.0,
+            "starts at the point: {s:?}"
+        );
+        assert!(
+            e.0 >= b.x0 - 1e-6 && e.0 <= b.x1 + 1e-6 && e.1 >= b.y0 - 1e-6 && e.1 <= b.y1 + 1e-6,
+            "ends on the label {e:?} {b:?}"
+        );
+        assert!((cx - px).hypot(cy - py) > 20.0, "moved out of the street");
+
+        // In the open, the same transition's label stays beside its point, on the path's left
+        // (west for a flight north), without a leader.
+        let open = vec![MapFeature {
+            index: 0,
+            part: 0,
+            geometry: square(10.0, 10.0, 12.0, 12.0),
+        }];
+        let (world, _) = World::build(open, &BuildOptions::default()).unwrap();
+        let (boxes, leaders) = labels_of(&world, &[transition(1.0, at)]);
+        assert!(leaders.is_empty());
+        let (cx, cy) = boxes[0].center();
+        assert!(
+            cx < px && (cy - py).abs() < 1e-6 && px - cx < 15.0,
+            "{cx} {cy}"
+        );
+    }
+
+    #[test]
+    fn labels_do_not_cover_each_other() {
+        let far = vec![MapFeature {
+            index: 0,
+            part: 0,
+            geometry: square(10.0, 10.0, 12.0, 12.0),
+        }];
+        let (world, _) = World::build(far, &BuildOptions::default()).unwrap();
+        // Five transitions 0.1 m (2 px) apart.
+        let t: Vec<TransitionRecord> = (0..5)
+            .map(|i| transition(i as f64, Vec2::new(0.0, 0.1 * i as f64)))
+            .collect();
+        let (boxes, _) = labels_of(&world, &t);
+        assert_eq!(boxes.len(), 5);
+        for i in 0..5 {
+            for j in 0..i {
+                assert!(!boxes[i].overlaps(&boxes[j]), "{i} over {j}");
+            }
+        }
+    }
 }

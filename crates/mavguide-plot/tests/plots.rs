@@ -455,6 +455,7 @@ fn batch_counts_runs_and_collisions() {
     let p4 = vec![v(100.0, 50.0), v(20.0, 39.9)];
     let runs = vec![
         BatchRunView {
+            index: 0,
             path: &p1,
             start: p1[0],
             target: v(100.0, 100.0),
@@ -462,6 +463,7 @@ fn batch_counts_runs_and_collisions() {
             collision: None,
         },
         BatchRunView {
+            index: 2,
             path: &p2,
             start: p2[0],
             target: v(-50.0, 100.0),
@@ -469,6 +471,7 @@ fn batch_counts_runs_and_collisions() {
             collision: Some(v(45.0, 20.0)),
         },
         BatchRunView {
+            index: 5,
             path: &p3,
             start: p3[0],
             target: v(100.0, -10.0),
@@ -476,6 +479,7 @@ fn batch_counts_runs_and_collisions() {
             collision: None,
         },
         BatchRunView {
+            index: 9,
             path: &p4,
             start: p4[0],
             target: v(-50.0, 0.0),
@@ -496,12 +500,38 @@ fn batch_counts_runs_and_collisions() {
         .filter(|n| n.is_element())
         .collect();
     assert_eq!(xs.len(), 2);
+    // Runs are named by their index in the batch (the runs CSV's `index`), not their position.
     assert_eq!(
         xs.iter()
-            .filter(|n| n.attribute("data-run") == Some("3"))
+            .filter(|n| n.attribute("data-run") == Some("9"))
             .count(),
         1
     );
+    // Every failed run's number is written where it failed: the collision, else the path's end.
+    let numbers: Vec<(String, String, String, String)> = by_id(&doc, "failure-labels")
+        .unwrap()
+        .children()
+        .filter(|n| n.has_tag_name("text") && has_class(n, "run-index"))
+        .map(|n| {
+            let a = |k: &str| n.attribute(k).unwrap().to_string();
+            (
+                n.text().unwrap().to_string(),
+                a("data-outcome"),
+                a("data-east"),
+                a("data-north"),
+            )
+        })
+        .collect();
+    let row = |i: &str, o: &str, e: &str, n: &str| (i.into(), o.into(), e.into(), n.into());
+    assert_eq!(
+        numbers,
+        [
+            row("2", "collided", "45.000", "20.000"),
+            row("5", "timeout", "-25.000", "75.000"),
+            row("9", "collided", "20.000", "39.900"),
+        ]
+    );
+    assert_eq!(count(&doc, "circle", "timeout-end"), 1);
     assert_eq!(count(&doc, "path", "start"), 4);
     assert_eq!(count(&doc, "path", "building"), 2);
     let legend = by_id(&doc, "legend").unwrap();
@@ -708,7 +738,9 @@ fn figure_3_4_6_from_a_real_flight() {
         }
         let runs: Vec<BatchRunView> = flown
             .iter()
-            .map(|(p, s, t, o, c)| BatchRunView {
+            .enumerate()
+            .map(|(index, (p, s, t, o, c))| BatchRunView {
+                index,
                 path: p,
                 start: *s,
                 target: *t,

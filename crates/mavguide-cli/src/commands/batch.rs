@@ -181,6 +181,7 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
             .runs
             .iter()
             .map(|r| mavguide_plot::BatchRunView {
+                index: r.index,
                 path: &r.path,
                 start: r.start.position,
                 target: r.target,

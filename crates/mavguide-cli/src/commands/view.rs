@@ -291,6 +291,7 @@ fn plot_batch(
         .runs
         .iter()
         .map(|r| mavguide_plot::BatchRunView {
+            index: r.index,
             path: &r.path,
             start: r.start.position,
             target: r.target,
