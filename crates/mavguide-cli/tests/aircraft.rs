@@ -158,7 +158,7 @@ fn analyze_draws_figure_4_2_1_and_the_step_response() {
         "analyze",
         "turn-capability",
         "--speeds",
-        "6,10,14",
+        "6,10,16",
         "--plot",
         turn.to_str().unwrap(),
     ]);
@@ -172,6 +172,24 @@ fn analyze_draws_figure_4_2_1_and_the_step_response() {
     ]);
     let svg = std::fs::read_to_string(&turn).unwrap();
     assert!(svg.contains("Speed (m/s)") && svg.contains("sustained"));
+    // Every computed speed is a dot; at 16 m/s the aircraft has no level trim, so no sustained
+    // rate: a hollow circle on the axis, not a line down to 0, and the caption says why.
+    let marks = |class: &str, series: &str| -> Vec<String> {
+        let key = format!("class=\"{class}\" data-series=\"{series}\" data-x=\"");
+        svg.match_indices(&key)
+            .map(|(k, _)| {
+                let rest = &svg[k + key.len()..];
+                rest[..rest.find('"').unwrap()].to_string()
+            })
+            .collect()
+    };
+    assert_eq!(marks("sample", "sustained (simulated)"), ["6", "10"]);
+    assert_eq!(marks("no-answer", "sustained (simulated)"), ["16"]);
+    assert_eq!(marks("sample", "max (formula)"), ["6", "10", "16"]);
+    assert!(
+        svg.contains("class=\"note\">no sustained turn at 16 m/s: no level trim above 14.4 m/s (at 16 m/s level flight needs throttle 1.34, full is 1)<"),
+        "the caption says why"
+    );
     assert_eq!(&std::fs::read(&step).unwrap()[1..4], b"PNG");
 }
 

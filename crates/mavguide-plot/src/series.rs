@@ -21,6 +21,8 @@ struct Series {
     wrap_break: Option<f64>,
     /// Draw as a step plot (the state).
     step: bool,
+    /// Mark every point: a dot where it has a value, a hollow circle on the x axis where not.
+    markers: bool,
 }
 
 struct Panel {
@@ -31,6 +33,11 @@ struct Panel {
     y_range: Option<(f64, f64)>,
     y_step: Option<f64>,
     named: Option<Vec<(f64, String)>>,
+    /// The least span of an automatic y range, so that a flat line is seen as flat.
+    min_span: f64,
+    /// A caption line under the title, after a hollow circle: what the points without a value
+    /// mean.
+    note: Option<String>,
 }
 
 fn col(samples: &[Sample], f: impl Fn(&Sample) -> Option<f64>) -> Vec<(f64, Option<f64>)> {
@@ -48,6 +55,7 @@ fn series(name: &str, color: Rgb, points: Vec<(f64, Option<f64>)>) -> Series {
         points,
         wrap_break: None,
         step: false,
+        markers: false,
     }
 }
 
@@ -63,13 +71,12 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
     let s = flight.samples;
     let mut out = Vec::new();
     let mut heading = series("heading", MAIN, col(s, |x| Some(x.heading.degrees())));
-    heading.wrap_break = Some(180.0);
     let mut commanded = series(
         "commanded",
         SECOND,
         col(s, |x| x.heading_cmd.map(|h| h.degrees())),
     );
-    commanded.wrap_break = Some(180.0);
+    let (y_range, y_step, named) = heading_axis(&mut heading, &mut commanded);
     let mut heading_series = vec![heading];
     let title: String = if s.iter().any(|x| x.heading_cmd.is_some()) {
         heading_series.insert(0, commanded);
@@ -81,9 +88,11 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
         id: "panel-heading".into(),
         title,
         series: heading_series,
-        y_range: Some((-180.0, 180.0)),
-        y_step: Some(90.0),
-        named: None,
+        y_range: Some(y_range),
+        y_step: Some(y_step),
+        named,
+        min_span: HEADING_MIN_SPAN_DEG,
+        note: None,
     });
     out.push(Panel {
         id: "panel-yaw-rate".into(),
@@ -95,6 +104,8 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
         y_range: None,
         y_step: None,
         named: None,
+        min_span: 0.2,
+        note: None,
     });
     let mut state = series("state", MAIN, col(s, |x| Some(f64::from(x.state.number))));
     state.step = true;
@@ -116,6 +127,8 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
             .map(|st| (st.number() as f64, format!("{} {}", st.number(), st.name())))
             .collect(),
         ),
+        min_span: 0.0,
+        note: None,
     });
     if let Some(w) = world {
         out.push(Panel {
@@ -129,20 +142,31 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
             y_range: None,
             y_step: None,
             named: None,
+            min_span: 2.0,
+            note: None,
         });
     }
-    let telemetry: [TelemetryPanel; 3] = [
-        ("panel-altitude", "Altitude (m)", "altitude", |x| {
-            x.telemetry.altitude_m
-        }),
-        ("panel-airspeed", "Airspeed (m/s)", "airspeed", |x| {
-            x.telemetry.airspeed_mps
-        }),
-        ("panel-bank", "Bank (deg)", "bank", |x| {
-            x.telemetry.bank_rad.map(f64::to_degrees)
-        }),
+    let telemetry: [(TelemetryPanel, f64); 3] = [
+        (
+            ("panel-altitude", "Altitude (m)", "altitude", |x| {
+                x.telemetry.altitude_m
+            }),
+            2.0,
+        ),
+        (
+            ("panel-airspeed", "Airspeed (m/s)", "airspeed", |x| {
+                x.telemetry.airspeed_mps
+            }),
+            1.0,
+        ),
+        (
+            ("panel-bank", "Bank (deg)", "bank", |x| {
+                x.telemetry.bank_rad.map(f64::to_degrees)
+            }),
+            10.0,
+        ),
     ];
-    for (id, title, name, get) in telemetry {
+    for ((id, title, name, get), min_span) in telemetry {
         let pts = col(s, get);
         if pts.iter().any(|(_, v)| v.is_some()) {
             out.push(Panel {
@@ -152,10 +176,117 @@ fn panels(flight: &FlightView, world: Option<&World>) -> Vec<Panel> {
                 y_range: None,
                 y_step: None,
                 named: None,
+                min_span,
+                note: None,
             });
         }
     }
     out
+}
+
+/// The heading panel's y axis never spans less than this, degrees.
+const HEADING_MIN_SPAN_DEG: f64 = 20.0;
+
+/// `deg` wrapped into (-180, 180].
+fn wrap_deg(deg: f64) -> f64 {
+    let w = deg - 360.0 * (deg / 360.0).round();
+    if w <= -180.0 {
+        w + 360.0
+    } else {
+        w
+    }
+}
+
+/// The heading panel's axis, from the data: the headings (in (-180, 180]) are unwrapped into
+/// one continuous line, the commanded heading onto the branch of the actual one, and the axis
+/// spans what they cover (padded, at least [`HEADING_MIN_SPAN_DEG`]), ticks at degree-friendly
+/// steps labelled as headings (a tick at 190 reads -170). A flight whose headings cover a whole
+/// turn or more keeps the fixed -180..180 axis, its lines broken where they wrap. Returns the
+/// range, the tick step and the labelled ticks.
+#[allow(clippy::type_complexity)]
+fn heading_axis(
+    heading: &mut Series,
+    commanded: &mut Series,
+) -> ((f64, f64), f64, Option<Vec<(f64, String)>>) {
+    let wrapped = (heading.points.clone(), commanded.points.clone());
+    let mut last: Option<f64> = None;
+    for (_, v) in heading.points.iter_mut() {
+        if let Some(x) = v {
+            let u = match last {
+                Some(l) => l + wrap_deg(*x - l),
+                None => *x,
+            };
+            *x = u;
+            last = Some(u);
+        }
+    }
+    let mut last_cmd: Option<f64> = None;
+    for (k, (_, v)) in commanded.points.iter_mut().enumerate() {
+        if let Some(x) = v {
+            let reference = heading
+                .points
+                .get(k)
+                .and_then(|&(_, h)| h)
+                .or(last_cmd)
+                .or(last);
+            let u = match reference {
+                Some(r) => r + wrap_deg(*x - r),
+                None => *x,
+            };
+            *x = u;
+            last_cmd = Some(u);
+        }
+    }
+    let values = || {
+        heading
+            .points
+            .iter()
+            .chain(&commanded.points)
+            .filter_map(|&(_, v)| v)
+    };
+    let (lo, hi) = values().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let mut fixed = || {
+        (heading.points, commanded.points) = wrapped.clone();
+        heading.wrap_break = Some(180.0);
+        commanded.wrap_break = Some(180.0);
+        ((-180.0, 180.0), 90.0, None)
+    };
+    if !(lo.is_finite() && hi.is_finite()) {
+        return fixed();
+    }
+    // The middle of the range within (-180, 180].
+    let shift = 360.0 * (0.5 * (lo + hi) / 360.0).round();
+    let (mut lo, mut hi) = (lo - shift, hi - shift);
+    if hi - lo < HEADING_MIN_SPAN_DEG {
+        let mid = 0.5 * (lo + hi);
+        (lo, hi) = (
+            mid - 0.5 * HEADING_MIN_SPAN_DEG,
+            mid + 0.5 * HEADING_MIN_SPAN_DEG,
+        );
+    }
+    let pad = 0.08 * (hi - lo);
+    let (lo, hi) = (lo - pad, hi + pad);
+    if hi - lo > 360.0 {
+        return fixed();
+    }
+    for s in [&mut *heading, &mut *commanded] {
+        for (_, v) in s.points.iter_mut() {
+            if let Some(x) = v {
+                *x -= shift;
+            }
+        }
+    }
+    let step = [1.0, 2.0, 5.0, 10.0, 15.0, 30.0, 45.0, 90.0]
+        .into_iter()
+        .find(|&st| (hi - lo) / st <= 6.0)
+        .unwrap_or(90.0);
+    let named = crate::axes::ticks(lo, hi, step)
+        .into_iter()
+        .map(|v| (v, crate::axes::tick_label(wrap_deg(v), step)))
+        .collect();
+    ((lo, hi), step, Some(named))
 }
 
 fn auto_range(p: &Panel) -> (f64, f64, f64) {
@@ -172,6 +303,10 @@ fn auto_range(p: &Panel) -> (f64, f64, f64) {
     }
     if !lo.is_finite() {
         return (-1.0, 1.0, 0.5);
+    }
+    if hi - lo < p.min_span {
+        let mid = 0.5 * (lo + hi);
+        (lo, hi) = (mid - 0.5 * p.min_span, mid + 0.5 * p.min_span);
     }
     if hi - lo < 1e-9 {
         let d = (lo.abs() * 0.1).max(0.5);
@@ -255,6 +390,9 @@ pub struct ChartPanel {
     pub title: String,
     /// Its lines; a legend names them when there are several.
     pub lines: Vec<ChartLine>,
+    /// A caption line under the title, after a hollow circle (`text.note`): what the marked
+    /// points without an answer mean, e.g. why there is none.
+    pub note: Option<String>,
 }
 
 /// One line of a [`ChartPanel`]: points `(x, y)` in increasing x.
@@ -262,8 +400,11 @@ pub struct ChartPanel {
 pub struct ChartLine {
     /// Legend name (also the SVG class `series NAME`).
     pub name: String,
-    /// The points; a non-finite y breaks the line.
+    /// The points; a non-finite y breaks the line (a sample with no answer).
     pub points: Vec<(f64, f64)>,
+    /// Mark every point (computed samples, not a continuous curve): a dot (`circle.sample`)
+    /// where y is finite, a hollow circle on the x axis (`circle.no-answer`) where it is not.
+    pub markers: bool,
 }
 
 const PALETTE: [Rgb; 3] = [MAIN, SECOND, Rgb(0x2a, 0x9d, 0x3f)];
@@ -293,23 +434,71 @@ pub(crate) fn chart_scene(chart: &Chart, opts: &PlotOptions) -> Result<Scene, Pl
                 .iter()
                 .enumerate()
                 .map(|(k, l)| {
-                    series(
+                    let mut s = series(
                         &l.name,
                         PALETTE[k % PALETTE.len()],
                         l.points
                             .iter()
                             .map(|&(x, y)| (x, Some(y).filter(|v| v.is_finite())))
                             .collect(),
-                    )
+                    );
+                    s.markers = l.markers;
+                    s
                 })
                 .collect(),
             y_range: None,
             y_step: None,
             named: None,
+            min_span: 0.0,
+            note: p.note.clone(),
         })
         .collect();
     let title = opts.title.clone().or_else(|| chart.title.clone());
     stacked(&panels, (x0, x1), &chart.x_title, title, opts)
+}
+
+const MARKER_R: f64 = 3.2;
+
+/// A hollow circle: a sample without an answer.
+fn no_answer_marker(attrs: Attrs, cx: f64, cy: f64, c: Rgb) -> Node {
+    Node::shape(
+        attrs,
+        Shape::Circle {
+            cx,
+            cy,
+            r: MARKER_R,
+        },
+        Style::fill(Rgb::WHITE).with_stroke(c, 1.4),
+    )
+}
+
+/// A series' points as marks: a dot at each value, a hollow circle on the x axis (the frame's
+/// bottom) where there is none.
+fn markers(f: &Frame, s: &Series) -> Vec<Node> {
+    let bottom = f.px.y + f.px.h;
+    s.points
+        .iter()
+        .filter(|(x, _)| x.is_finite())
+        .map(|&(x, v)| {
+            let attrs = |class: &str| {
+                Attrs::class(class)
+                    .data("series", &s.name)
+                    .data("x", format!("{x}"))
+            };
+            match v {
+                Some(v) => Node::shape(
+                    attrs("sample").data("y", format!("{v}")),
+                    Shape::Circle {
+                        cx: f.x(x),
+                        cy: f.y(v).clamp(f.px.y, bottom),
+                        r: MARKER_R,
+                    },
+                    Style::fill(s.color),
+                ),
+                None => no_answer_marker(attrs("no-answer"), f.x(x), bottom, s.color),
+            }
+        })
+        .collect()
 }
 
 fn stacked(
@@ -325,13 +514,19 @@ fn stacked(
     }
     let (left, right, bottom) = (140.0, 24.0, 56.0);
     let top = if title.is_some() { 44.0 } else { 10.0 };
-    let gap = 26.0; // room for each panel's title
+    // Room above each panel for its title, and its note's line if it has one.
+    let note_h = 17.0;
+    let gap = |p: &Panel| 26.0 + if p.note.is_some() { note_h } else { 0.0 };
     let n = panels.len() as f64;
-    let ph = ((h - top - bottom - gap * n) / n).max(20.0);
+    let gaps: f64 = panels.iter().map(gap).sum();
+    let ph = ((h - top - bottom - gaps) / n).max(20.0);
     let mut scene = Scene::new(opts.size_px.0, opts.size_px.1);
     let x_step = nice_step(t1 - t0, 10.0);
+    let mut y = top;
     for (i, p) in panels.iter().enumerate() {
-        let y = top + gap * (i as f64 + 1.0) + ph * i as f64;
+        y += gap(p);
+        // The title's baseline; the note's is under it.
+        let ty = y - 8.0 - if p.note.is_some() { note_h } else { 0.0 };
         let (y0, y1, y_step) = auto_range(p);
         let f = Frame {
             px: Rect {
@@ -373,9 +568,39 @@ fn stacked(
             axes(&f, &spec, Attrs::class("axes")),
             Node::text(
                 Attrs::class("panel-title"),
-                Text::new(left, y - 8.0, &p.title, FONT + 1.0, Anchor::Start),
+                Text::new(left, ty, &p.title, FONT + 1.0, Anchor::Start),
             ),
         ];
+        if p.series.iter().any(|s| s.markers) {
+            // Over the frame, unclipped: the hollow circles sit on the x axis.
+            children.push(Node::group(
+                Attrs::class("markers"),
+                p.series
+                    .iter()
+                    .filter(|s| s.markers)
+                    .flat_map(|s| markers(&f, s))
+                    .collect(),
+            ));
+        }
+        if let Some(note) = &p.note {
+            let ny = y - 8.0;
+            // In the colour of the (first) line with no-answer samples.
+            let colour = p
+                .series
+                .iter()
+                .find(|s| s.markers && s.points.iter().any(|(_, v)| v.is_none()))
+                .map_or(Rgb::BLACK, |s| s.color);
+            children.push(no_answer_marker(
+                Attrs::class("swatch"),
+                left + 5.0,
+                ny - 4.0,
+                colour,
+            ));
+            children.push(Node::text(
+                Attrs::class("note"),
+                Text::new(left + 15.0, ny, note, FONT, Anchor::Start),
+            ));
+        }
         if p.series.len() > 1 {
             // A small legend at the panel's top right.
             let mut x = left + f.px.w;
@@ -384,20 +609,32 @@ fn stacked(
                 x -= tw;
                 children.push(Node::text(
                     Attrs::class("legend"),
-                    Text::new(x, y - 8.0, &s.name, FONT, Anchor::Start),
+                    Text::new(x, ty, &s.name, FONT, Anchor::Start),
                 ));
                 x -= 26.0;
                 children.push(Node::shape(
                     Attrs::class("swatch"),
-                    polyline(vec![(x, y - 12.0), (x + 20.0, y - 12.0)]),
+                    polyline(vec![(x, ty - 4.0), (x + 20.0, ty - 4.0)]),
                     Style::stroke(s.color, 2.0),
                 ));
+                if s.markers {
+                    children.push(Node::shape(
+                        Attrs::class("swatch"),
+                        Shape::Circle {
+                            cx: x + 10.0,
+                            cy: ty - 4.0,
+                            r: MARKER_R,
+                        },
+                        Style::fill(s.color),
+                    ));
+                }
                 x -= 14.0;
             }
         }
         scene
             .nodes
             .push(Node::group(Attrs::id(&p.id).with_class("panel"), children));
+        y += ph;
     }
     if let Some(t) = title {
         scene.nodes.push(Node::text(

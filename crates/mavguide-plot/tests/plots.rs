@@ -766,6 +766,7 @@ fn a_chart_has_one_panel_per_entry_and_one_line_per_series() {
     let line = |name: &str, k: f64| ChartLine {
         name: name.into(),
         points: (0..10).map(|i| (i as f64, k * i as f64)).collect(),
+        markers: false,
     };
     let c = Chart {
         title: Some("Turn capability".into()),
@@ -774,10 +775,12 @@ fn a_chart_has_one_panel_per_entry_and_one_line_per_series() {
             ChartPanel {
                 title: "Turn rate (rad/s)".into(),
                 lines: vec![line("max", 1.0), line("sustained", 0.5)],
+                note: None,
             },
             ChartPanel {
                 title: "Radius (m)".into(),
                 lines: vec![line("radius", 2.0)],
+                note: None,
             },
         ],
     };
@@ -805,4 +808,169 @@ fn a_chart_has_one_panel_per_entry_and_one_line_per_series() {
         panels: vec![],
     };
     assert!(chart(&empty, &PlotOptions::default(), Format::Svg).is_err());
+}
+
+/// The y tick labels of a time-series panel, as numbers.
+fn y_ticks(svg: &str, panel: &str) -> Vec<f64> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    by_id(&doc, panel)
+        .unwrap()
+        .descendants()
+        .filter(|n| n.has_tag_name("text") && has_class(n, "tick-label") && has_class(n, "y"))
+        .map(|n| n.text().unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn the_heading_axis_follows_the_data() {
+    let mut h = hand_flight(Telemetry::default());
+    // Within +-20 deg of north.
+    for s in &mut h.samples {
+        s.heading = Heading::from_degrees(18.0 * (0.4 * s.t_s).sin());
+    }
+    let svg = svg_text(
+        &time_series(&view(&h, None), None, &PlotOptions::default(), Format::Svg).unwrap(),
+    );
+    let ticks = y_ticks(&svg, "panel-heading");
+    assert!(ticks.len() >= 3, "{ticks:?}");
+    assert!(
+        ticks.iter().all(|t| t.abs() <= 30.0),
+        "well inside +-180: {ticks:?}"
+    );
+    assert!(ticks.iter().any(|&t| t < 0.0) && ticks.iter().any(|&t| t > 0.0));
+
+    // Around south, across the +-180 wrap: one unbroken line, ticks read as headings.
+    for s in &mut h.samples {
+        s.heading = Heading::from_degrees(180.0 + 15.0 * (0.4 * s.t_s).sin());
+    }
+    let svg = svg_text(
+        &time_series(&view(&h, None), None, &PlotOptions::default(), Format::Svg).unwrap(),
+    );
+    let ticks = y_ticks(&svg, "panel-heading");
+    assert!(ticks.len() >= 3, "{ticks:?}");
+    assert!(
+        ticks.iter().all(|t| t.abs() >= 150.0),
+        "about 180: {ticks:?}"
+    );
+    assert!(
+        ticks.contains(&180.0) && ticks.iter().any(|&t| t < 0.0),
+        "{ticks:?}"
+    );
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let line = by_id(&doc, "panel-heading")
+        .unwrap()
+        .descendants()
+        .find(|n| n.attribute("data-series") == Some("heading"))
+        .unwrap();
+    assert_eq!(
+        line.attribute("d").unwrap().matches('M').count(),
+        1,
+        "not broken at the wrap"
+    );
+
+    // A flat heading still gets a span (at least 20 deg), the line in the middle.
+    for s in &mut h.samples {
+        s.heading = Heading::from_degrees(45.0);
+    }
+    let svg = svg_text(
+        &time_series(&view(&h, None), None, &PlotOptions::default(), Format::Svg).unwrap(),
+    );
+    let ticks = y_ticks(&svg, "panel-heading");
+    let span = ticks.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - ticks.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(
+        (10.0..=30.0).contains(&span) && ticks.contains(&45.0),
+        "{ticks:?}"
+    );
+
+    // Headings turning through more than a full circle keep the fixed axis.
+    for s in &mut h.samples {
+        s.heading = Heading::from_degrees(15.0 * s.t_s);
+    }
+    let svg = svg_text(
+        &time_series(&view(&h, None), None, &PlotOptions::default(), Format::Svg).unwrap(),
+    );
+    assert_eq!(
+        y_ticks(&svg, "panel-heading"),
+        [-180.0, -90.0, 0.0, 90.0, 180.0]
+    );
+}
+
+#[test]
+fn chart_markers_show_samples_and_those_without_an_answer() {
+    use mavguide_plot::{chart, Chart, ChartLine, ChartPanel};
+    let c = Chart {
+        title: None,
+        x_title: "Speed (m/s)".into(),
+        panels: vec![ChartPanel {
+            title: "Turn rate (rad/s)".into(),
+            lines: vec![
+                ChartLine {
+                    name: "sustained".into(),
+                    points: vec![(4.0, 1.8), (10.0, 2.1), (14.0, 1.9), (16.0, f64::NAN)],
+                    markers: true,
+                },
+                ChartLine {
+                    name: "formula".into(),
+                    points: vec![(4.0, 2.0), (16.0, 13.0)],
+                    markers: false,
+                },
+            ],
+            note: Some("no sustained turn at 16 m/s: no level trim".into()),
+        }],
+    };
+    let svg = svg_text(&chart(&c, &PlotOptions::default(), Format::Svg).unwrap());
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let dots: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("circle") && has_class(n, "sample"))
+        .map(|n| n.attribute("data-x").unwrap())
+        .collect();
+    assert_eq!(
+        dots,
+        ["4", "10", "14"],
+        "one dot per computed sample of the marked line"
+    );
+    let none: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("circle") && has_class(n, "no-answer"))
+        .collect();
+    assert_eq!(none.len(), 1);
+    assert_eq!(none[0].attribute("data-x"), Some("16"));
+    assert_eq!(none[0].attribute("fill"), Some("#ffffff"), "hollow");
+    // On the x axis: the bottom of the panel's frame.
+    let frame = doc
+        .descendants()
+        .find(|n| has_class(n, "frame"))
+        .unwrap()
+        .attribute("d")
+        .unwrap()
+        .to_string();
+    let ys: Vec<f64> = frame
+        .split(|c: char| c == 'M' || c == 'L' || c == 'Z' || c == ' ' || c == ',')
+        .filter(|s| !s.is_empty())
+        .map(|s| s.parse().unwrap())
+        .collect::<Vec<f64>>()
+        .chunks(2)
+        .map(|p| p[1])
+        .collect();
+    let bottom = ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let cy: f64 = none[0].attribute("cy").unwrap().parse().unwrap();
+    assert!((cy - bottom).abs() < 1e-6, "{cy} vs {bottom}");
+    // The line is not drawn down to the missing sample.
+    let line = doc
+        .descendants()
+        .find(|n| n.has_tag_name("path") && n.attribute("data-series") == Some("sustained"))
+        .unwrap();
+    assert_eq!(
+        line.attribute("d").unwrap().matches('L').count(),
+        2,
+        "4 -> 10 -> 14 only"
+    );
+    let notes: Vec<&str> = doc
+        .descendants()
+        .filter(|n| has_class(n, "note"))
+        .filter_map(|n| n.text())
+        .collect();
+    assert_eq!(notes, ["no sustained turn at 16 m/s: no level trim"]);
 }

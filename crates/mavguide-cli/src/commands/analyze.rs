@@ -85,7 +85,7 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
             let p = aircraft_params(&aircraft)?;
             let rows = analysis::turn_capability(&p, &speeds).map_err(bad)?;
             if let Some(path) = &plot {
-                write_turn_plot(path, &rows)?;
+                write_turn_plot(path, &rows, &turn_notes(&p, &rows))?;
             }
             if aircraft.json {
                 print_json(&analysis::TurnCapabilityReport { rows });
@@ -140,6 +140,7 @@ fn write_step_plot(path: &Path, r: &mavguide_mav6dof::StepReport) -> Result<(), 
     let line = |name: &str, f: &dyn Fn(&Point) -> f64| ChartLine {
         name: name.to_owned(),
         points: r.series.iter().map(|p| (p.0, f(p))).collect(),
+        markers: false,
     };
     let chart = Chart {
         title: Some(format!(
@@ -154,14 +155,17 @@ fn write_step_plot(path: &Path, r: &mavguide_mav6dof::StepReport) -> Result<(), 
                     line("commanded", &|_| r.command_rps),
                     line("heading rate", &|p| p.1),
                 ],
+                note: None,
             },
             ChartPanel {
                 title: "Bank (deg)".into(),
                 lines: vec![line("bank", &|p| p.2)],
+                note: None,
             },
             ChartPanel {
                 title: "Altitude (m)".into(),
                 lines: vec![line("altitude", &|p| p.3)],
+                note: None,
             },
         ],
     };
@@ -170,12 +174,114 @@ fn write_step_plot(path: &Path, r: &mavguide_mav6dof::StepReport) -> Result<(), 
     })
 }
 
-/// Figure 4.2.1: turn rate and radius against speed.
-fn write_turn_plot(path: &Path, rows: &[mavguide_mav6dof::TurnRow]) -> Result<(), Failure> {
+/// What the turn-capability picture says about its samples without an answer: per panel, the
+/// caption line for its hollow circles, if it has any. The sustained rate has none where it is
+/// 0 (`sustained_turn_rate` returns 0 when the aircraft cannot trim level at the speed, or
+/// when not even straight flight passes the criterion); the formula's radius none where it is
+/// infinite (n_max <= 1).
+#[derive(Debug, Default, PartialEq)]
+struct TurnNotes {
+    rate: Option<String>,
+    radius: Option<String>,
+}
+
+fn turn_notes(p: &mavguide_mav6dof::MavParams, rows: &[mavguide_mav6dof::TurnRow]) -> TurnNotes {
+    use mavguide_mav6dof::analysis::trim_level;
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|s| format!("{s}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let none: Vec<f64> = rows
+        .iter()
+        .filter(|r| {
+            r.sustained_turn_rate_rps.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+        })
+        .map(|r| r.speed_mps)
+        .collect();
+    let rate = (!none.is_empty()).then(|| {
+        let untrimmed: Vec<f64> = none
+            .iter()
+            .copied()
+            .filter(|&s| trim_level(p, s).is_err())
+            .collect();
+        let mut why = Vec::new();
+        if let Some(&first) = untrimmed.first() {
+            let detail = match trim_level(p, first) {
+                Err(mavguide_mav6dof::Mav6DofError::Trim(
+                    mavguide_mav6dof::trim::TrimError::ThrottleOutOfRange { throttle, .. },
+                )) if throttle > 1.0 => {
+                    format!("at {first} m/s level flight needs throttle {throttle:.2}, full is 1")
+                }
+                Err(e) => e.to_string(),
+                Ok(_) => unreachable!("filtered on a failed trim"),
+            };
+            // Where the level trim ends, when a slower sample has one: bisection.
+            let below = rows
+                .iter()
+                .map(|r| r.speed_mps)
+                .filter(|&s| s < first && trim_level(p, s).is_ok())
+                .fold(f64::NAN, f64::max);
+            let edge = if below.is_finite() {
+                let (mut lo, mut hi) = (below, first);
+                while hi - lo > 0.01 {
+                    let mid = 0.5 * (lo + hi);
+                    if trim_level(p, mid).is_ok() {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                format!(" above {:.1} m/s", (lo * 10.0).floor() / 10.0)
+            } else {
+                String::new()
+            };
+            why.push(format!("no level trim{edge} ({detail})"));
+        }
+        let untested: Vec<f64> = none
+            .iter()
+            .copied()
+            .filter(|s| !untrimmed.contains(s))
+            .collect();
+        if !untested.is_empty() {
+            why.push(format!(
+                "at {} m/s not even straight flight holds the sustained-turn criterion",
+                list(&untested)
+            ));
+        }
+        format!(
+            "no sustained turn at {} m/s: {}",
+            list(&none),
+            why.join("; ")
+        )
+    });
+    let infinite: Vec<f64> = rows
+        .iter()
+        .filter(|r| !r.min_radius_m.is_finite())
+        .map(|r| r.speed_mps)
+        .collect();
+    let radius = (!infinite.is_empty()).then(|| {
+        format!(
+            "no turn by the formula at {} m/s: n_max <= 1 (lift cannot exceed the weight)",
+            list(&infinite)
+        )
+    });
+    TurnNotes { rate, radius }
+}
+
+/// Figure 4.2.1: turn rate and radius against speed, every computed speed marked; a hollow
+/// circle on the axis where a quantity has no answer, explained by `notes`.
+fn write_turn_plot(
+    path: &Path,
+    rows: &[mavguide_mav6dof::TurnRow],
+    notes: &TurnNotes,
+) -> Result<(), Failure> {
     use mavguide_plot::{Chart, ChartLine, ChartPanel};
     let line = |name: &str, f: &dyn Fn(&mavguide_mav6dof::TurnRow) -> f64| ChartLine {
         name: name.to_owned(),
         points: rows.iter().map(|r| (r.speed_mps, f(r))).collect(),
+        markers: true,
     };
     let chart = Chart {
         title: Some("Turn capability (thesis Figure 4.2.1)".into()),
@@ -185,12 +291,21 @@ fn write_turn_plot(path: &Path, rows: &[mavguide_mav6dof::TurnRow]) -> Result<()
                 title: "Turn rate (rad/s)".into(),
                 lines: vec![
                     line("max (formula)", &|r| r.max_turn_rate_rps),
-                    line("sustained (simulated)", &|r| r.sustained_turn_rate_rps),
+                    // 0 is the analysis's "no sustained turn": no answer, not a rate.
+                    line("sustained (simulated)", &|r| {
+                        if r.sustained_turn_rate_rps > 0.0 {
+                            r.sustained_turn_rate_rps
+                        } else {
+                            f64::NAN
+                        }
+                    }),
                 ],
+                note: notes.rate.clone(),
             },
             ChartPanel {
                 title: "Minimum turn radius (m)".into(),
                 lines: vec![line("min radius", &|r| r.min_radius_m)],
+                note: notes.radius.clone(),
             },
         ],
     };
