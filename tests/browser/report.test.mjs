@@ -274,8 +274,51 @@ async function testBatch(browser) {
   const st = data.runs[showPos].trace;
   await setSlider(page, st.t[Math.floor(st.t.length * 0.6)]);
   await page.screenshot({ path: join(dir, 'batch.png') });
+
+  check('batch: the summary counts every outcome', !(await text(page, '#summary')).includes('undefined'),
+    await text(page, '#summary'));
+  await testTableFits(page);
   checkClean('batch', log);
   await page.close();
+}
+
+// How wide the page and the runs table are against the room they have.
+const widths = (page) => page.evaluate(() => {
+  const de = document.documentElement;
+  const wrap = document.querySelector('#table-wrap');
+  return {
+    page: de.scrollWidth, viewport: de.clientWidth,
+    table: wrap.scrollWidth, pane: wrap.clientWidth, overflowX: getComputedStyle(wrap).overflowX,
+  };
+});
+
+// At 1,400 px the batch page never scrolls sideways and its runs table fits its pane, also with
+// the widest values a batch writes; a table wider than anything real scrolls inside its pane.
+async function testTableFits(page) {
+  await page.setViewportSize({ width: 1400, height: 860 });
+  let w = await widths(page);
+  check('batch: at 1,400 px the page has no horizontal overflow', w.page <= w.viewport, JSON.stringify(w));
+  check('batch: at 1,400 px the runs table fits its pane', w.table <= w.pane, JSON.stringify(w));
+
+  // The widest row a batch writes: a big map's coordinates, the longest outcome and failure
+  // class, long times and lengths.
+  await page.$eval('#runs tbody tr', (tr) => {
+    const v = ['63', '-1234.5, -1234.5', '-1234.5, -1234.5', null, 'collision_\u200bheading_\u200baway',
+      '1200.00', '12000.0', '0.12', '1234.56'];
+    v.forEach((t, k) => {
+      if (t === null) tr.children[k].querySelector('.badge').textContent = 'infeasible';
+      else tr.children[k].textContent = t;
+    });
+  });
+  w = await widths(page);
+  check('batch: at 1,400 px the widest row still fits', w.page <= w.viewport && w.table <= w.pane, JSON.stringify(w));
+
+  // Wider than anything real: the pane scrolls, the page does not.
+  await page.$eval('#runs tbody tr', (tr) => { tr.children[5].textContent = '1'.repeat(150); });
+  w = await widths(page);
+  const scrolled = await page.$eval('#table-wrap', (e) => { e.scrollLeft = 1e6; return e.scrollLeft; });
+  check('batch: a table wider than its pane scrolls inside it, not the page', w.page <= w.viewport &&
+    w.table > w.pane && /auto|scroll/.test(w.overflowX) && scrolled > 0, JSON.stringify({ ...w, scrolled }));
 }
 
 // An enhanced flight with the scan sensor: the report names the enhanced states, draws the scan

@@ -184,7 +184,7 @@
 
   // ---- legend and summary -----------------------------------------------------------------
   function counts() {
-    var c = { reached: 0, collided: 0, timeout: 0 };
+    var c = { reached: 0, collided: 0, timeout: 0, infeasible: 0 };
     D.runs.forEach(function (r) { c[r.outcome] = (c[r.outcome] || 0) + 1; });
     return c;
   }
@@ -526,7 +526,8 @@
       td(shortPt(r.target), 'text');
       var o = td('', 'text');
       o.appendChild(h('span', { 'class': 'badge ' + r.outcome }, r.outcome));
-      td(r['class'] || '', 'text');
+      // A break opportunity after each underscore: long class names wrap in a narrow pane.
+      td((r['class'] || '').replace(/_/g, '_\u200b'), 'text');
       td(fmt(r.time_s, 2));
       td(fmt(r.path_length_m, 1));
       td(fmt(r.min_clearance_m, 2));
