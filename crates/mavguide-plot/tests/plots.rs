@@ -947,7 +947,7 @@ fn chart_markers_show_samples_and_those_without_an_answer() {
         .unwrap()
         .to_string();
     let ys: Vec<f64> = frame
-        .split(|c: char| c == 'M' || c == 'L' || c == 'Z' || c == ' ' || c == ',')
+        .split(['M', 'L', 'Z', ' ', ','])
         .filter(|s| !s.is_empty())
         .map(|s| s.parse().unwrap())
         .collect::<Vec<f64>>()
