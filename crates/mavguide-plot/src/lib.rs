@@ -28,6 +28,15 @@
 //! Text in PNGs is drawn from DejaVu Sans, embedded through the `dejavu` crate (Bitstream Vera
 //! licence with public-domain DejaVu changes), so no system font is needed.
 //!
+//! Labels keep clear of walls, buildings and each other where a few places around their point
+//! allow: a state label or a run number that had to move has a thin line to its point,
+//! `path.leader` (`data-t` or `data-run`). In batches every failed run's number, its `index`
+//! (the runs CSV's, also every `data-run`), is written where it failed: `g#failure-labels >
+//! text.run-index` (`data-outcome`, `data-east`, `data-north`; a timeout's end also
+//! `circle.timeout-end`). In charts, lines with [`ChartLine::markers`] have `circle.sample` at
+//! each point and `circle.no-answer` on the x axis where there is none (`data-series`,
+//! `data-x`), explained by the panel's `text.note`.
+//!
 //! ```
 //! use mavguide_core::{Heading, State, Vec2};
 //! use mavguide_plot::{map_flight, FlightView, Format, PlotOptions};
