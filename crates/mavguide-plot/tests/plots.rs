@@ -839,9 +839,11 @@ fn the_heading_axis_follows_the_data() {
     );
     assert!(ticks.iter().any(|&t| t < 0.0) && ticks.iter().any(|&t| t > 0.0));
 
-    // Around south, across the +-180 wrap: one unbroken line, ticks read as headings.
+    // Around south, across the +-180 wrap: one unbroken line, ticks read as headings; the
+    // commanded heading (enhanced guidance) on the same branch.
     for s in &mut h.samples {
         s.heading = Heading::from_degrees(180.0 + 15.0 * (0.4 * s.t_s).sin());
+        s.heading_cmd = Some(Heading::from_degrees(185.0 + 15.0 * (0.4 * s.t_s).sin()));
     }
     let svg = svg_text(
         &time_series(&view(&h, None), None, &PlotOptions::default(), Format::Svg).unwrap(),
@@ -867,6 +869,15 @@ fn the_heading_axis_follows_the_data() {
         1,
         "not broken at the wrap"
     );
+    let cmd = by_id(&doc, "panel-heading")
+        .unwrap()
+        .descendants()
+        .find(|n| n.attribute("data-series") == Some("commanded"))
+        .unwrap();
+    assert_eq!(cmd.attribute("d").unwrap().matches('M').count(), 1);
+    for s in &mut h.samples {
+        s.heading_cmd = None;
+    }
 
     // A flat heading still gets a span (at least 20 deg), the line in the middle.
     for s in &mut h.samples {
