@@ -1,6 +1,6 @@
 //! mavguide-osm: OpenStreetMap buildings as a mavguide map.
 //!
-//! [`read_osm`] reads an `.osm.pbf` (via `osmpbf`) or `.osm` XML (via `quick-xml`) file — the
+//! [`read_osm`] (or [`read_osm_bytes`], from memory) reads an `.osm.pbf` (via `osmpbf`) or `.osm` XML (via `quick-xml`) file — the
 //! format is told from the content, not the name — and returns the city as
 //! [`MapFeature`]s in local east/north metres, ready for [`mavguide_world::World::build`]:
 //!
@@ -272,6 +272,30 @@ pub fn read_osm(
 ) -> Result<OsmCity, OsmError> {
     check_options(path, opts)?;
     let raw = parse::read_file(path)?;
+    import(path, raw, opts, project)
+}
+
+/// [`read_osm`] on a file already in memory: `bytes` is the whole file (`.osm.pbf` or `.osm`
+/// XML, told by content) and `name` only labels the errors. The same checks and the same
+/// result as reading the file; for callers (and the fuzzer) that hold the bytes.
+pub fn read_osm_bytes(
+    name: &Path,
+    bytes: &[u8],
+    opts: &OsmOptions,
+    project: Projection<'_>,
+) -> Result<OsmCity, OsmError> {
+    check_options(name, opts)?;
+    let raw = parse::read_bytes(name, bytes)?;
+    import(name, raw, opts, project)
+}
+
+/// Everything after reading: buildings found, clipped, merged into blocks, reported.
+fn import(
+    path: &Path,
+    raw: parse::RawOsm,
+    opts: &OsmOptions,
+    project: Projection<'_>,
+) -> Result<OsmCity, OsmError> {
     let mut report = ImportReport {
         ways_read: raw.ways.len(),
         relations_read: raw.relations_read,

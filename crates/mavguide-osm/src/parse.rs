@@ -86,21 +86,40 @@ pub(crate) fn read_file(path: &Path) -> Result<RawOsm, OsmError> {
         }
         n
     };
-    if n == 0 {
+    let open = || File::open(path).map(BufReader::new).map_err(io_err);
+    if is_xml(path, &head[..n])? {
+        let mut reader = quick_xml::Reader::from_reader(open()?);
+        read_xml(path, &mut reader)
+    } else {
+        read_pbf(path, open()?)
+    }
+}
+
+/// Reads a whole file's `bytes` (`name` only labels errors), telling XML from PBF as
+/// [`read_file`] does: the same readers on a slice, for callers that hold the file in memory.
+pub(crate) fn read_bytes(name: &Path, bytes: &[u8]) -> Result<RawOsm, OsmError> {
+    let head = &bytes[..bytes.len().min(64)];
+    if is_xml(name, head)? {
+        read_xml(name, &mut quick_xml::Reader::from_reader(bytes))
+    } else {
+        read_pbf(name, bytes)
+    }
+}
+
+/// Whether a file starting with `head` is XML (first non-blank byte `<`, after any UTF-8
+/// byte-order mark); an empty file is an error.
+fn is_xml(path: &Path, head: &[u8]) -> Result<bool, OsmError> {
+    if head.is_empty() {
         return Err(OsmError::Empty {
             path: path.to_path_buf(),
             message: "the file is empty".into(),
         });
     }
-    let first = head[..n]
+    let first = head
         .iter()
         .copied()
         .find(|b| !b.is_ascii_whitespace() && !matches!(b, 0xEF | 0xBB | 0xBF));
-    if first == Some(b'<') {
-        read_xml(path)
-    } else {
-        read_pbf(path)
-    }
+    Ok(first == Some(b'<'))
 }
 
 fn corrupt(path: &Path, message: impl Into<String>) -> OsmError {
@@ -113,12 +132,8 @@ fn corrupt(path: &Path, message: impl Into<String>) -> OsmError {
 /// Reads an `.osm.pbf` file with `osmpbf`. Decoding runs under `catch_unwind`: `osmpbf` is not
 /// panic-free on corrupt input (e.g. an out-of-range member type), and a bad file must be an
 /// error, not a crash.
-fn read_pbf(path: &Path) -> Result<RawOsm, OsmError> {
-    let file = File::open(path).map_err(|source| OsmError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let reader = osmpbf::ElementReader::new(BufReader::new(file));
+fn read_pbf(path: &Path, source: impl Read + Send) -> Result<RawOsm, OsmError> {
+    let reader = osmpbf::ElementReader::new(source);
     let mut raw = RawOsm::default();
     let mut bad: Option<String> = None;
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -339,14 +354,10 @@ enum Open {
 
 /// Reads an `.osm` XML file with `quick-xml`. The file must be well-formed and end with the
 /// closing `</osm>` tag, so that a truncated file is an error rather than a partial city.
-fn read_xml(path: &Path) -> Result<RawOsm, OsmError> {
-    let mut reader = quick_xml::Reader::from_file(path).map_err(|e| match e {
-        quick_xml::Error::Io(io) => OsmError::Io {
-            path: path.to_path_buf(),
-            source: std::io::Error::new(io.kind(), io.to_string()),
-        },
-        other => corrupt(path, other.to_string()),
-    })?;
+fn read_xml<R: std::io::BufRead>(
+    path: &Path,
+    reader: &mut quick_xml::Reader<R>,
+) -> Result<RawOsm, OsmError> {
     reader.config_mut().trim_text(true);
     let mut raw = RawOsm::default();
     let mut buf = Vec::new();

@@ -683,3 +683,31 @@ fn a_relation_listing_one_way_many_times_takes_it_once() {
         outer_area(rings)
     );
 }
+
+#[test]
+fn bytes_in_memory_import_as_the_file_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = Xml::new()
+        .square(1, 0.0, 0.0, 10.0, B)
+        .square(2, 30.0, 0.0, 8.0, B)
+        .write(&dir, "two.osm");
+    let opts = OsmOptions::default();
+    for path in [sample(), xml] {
+        let bytes = std::fs::read(&path).unwrap();
+        let from_file = import(&path, &opts);
+        let from_bytes = mavguide_osm::read_osm_bytes(&path, &bytes, &opts, &enu)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            format!("{:?}", from_bytes.features),
+            format!("{:?}", from_file.features)
+        );
+        assert_eq!(from_bytes.origin, from_file.origin);
+        assert_eq!(from_bytes.report, from_file.report);
+    }
+    let name = Path::new("memory.osm.pbf");
+    for (bytes, empty) in [(&b""[..], true), (&b"\x00\x01garbage"[..], false)] {
+        let err = mavguide_osm::read_osm_bytes(name, bytes, &opts, &enu).unwrap_err();
+        assert_eq!(matches!(err, OsmError::Empty { .. }), empty, "{err}");
+        assert!(err.to_string().starts_with("memory.osm.pbf: "), "{err}");
+    }
+}
