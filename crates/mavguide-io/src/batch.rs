@@ -280,6 +280,17 @@ pub fn is_runs_csv(path: &Path) -> bool {
 /// Reads a `batch --out` file back.
 pub fn read_runs_csv(path: &Path) -> Result<Vec<RunRow>, InputError> {
     let table = crate::csv::Table::read(path, crate::MAX_RUNS_CSV_ROWS)?;
+    runs_from(path, table)
+}
+
+/// [`read_runs_csv`] on a file already in memory: `path` names it in errors, as the file's
+/// own path would.
+pub fn parse_runs_csv(path: &Path, bytes: &[u8]) -> Result<Vec<RunRow>, InputError> {
+    let table = crate::csv::Table::from_reader(path, bytes, crate::MAX_RUNS_CSV_ROWS)?;
+    runs_from(path, table)
+}
+
+fn runs_from(path: &Path, table: crate::csv::Table<'_>) -> Result<Vec<RunRow>, InputError> {
     let bad = |line: usize, message: String| table.error(line, message);
     let col = |name: &str| table.col(name);
     let need = |name: &str| table.need(name);
@@ -373,4 +384,34 @@ pub struct SweepPoint {
     pub report: BatchReport,
     /// The value, as given on the command line.
     pub value: String,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const RUNS: &str = "index,start_east_m,start_north_m,start_heading_deg,target_east_m,target_north_m,outcome,class,time_s\n\
+        0,1,2,90,10,20,reached,reached,3.5\n\
+        1,-1,2.5,180,10,20,collided,hit-wall,1.25\n";
+
+    #[test]
+    fn runs_in_memory_read_as_the_file_does() {
+        let dir = std::env::temp_dir().join(format!("mavguide-runs-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("runs.csv");
+        std::fs::write(&p, RUNS).unwrap();
+        let from_file = read_runs_csv(&p).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let from_bytes = parse_runs_csv(&p, RUNS.as_bytes()).unwrap();
+        assert_eq!(from_bytes, from_file);
+        assert_eq!(from_bytes.len(), 2);
+        assert_eq!(from_bytes[1].outcome, "collided");
+        let e = parse_runs_csv(Path::new("mem.csv"), b"index\n0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("mem.csv") && e.contains("start_east_m"),
+            "{e}"
+        );
+    }
 }

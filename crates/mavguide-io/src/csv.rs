@@ -19,10 +19,20 @@ impl<'a> Table<'a> {
             path: path.to_owned(),
             source,
         })?;
+        Self::from_reader(path, std::io::BufReader::new(file), max_rows)
+    }
+
+    /// Reads the CSV text `source`, `path` naming it in errors, refusing more than `max_rows`
+    /// rows.
+    pub(crate) fn from_reader(
+        path: &'a Path,
+        source: impl std::io::Read,
+        max_rows: usize,
+    ) -> Result<Self, InputError> {
         let mut reader = csv::ReaderBuilder::new()
             .flexible(true)
             .trim(csv::Trim::All)
-            .from_reader(std::io::BufReader::new(file));
+            .from_reader(source);
         let header = reader.headers().map_err(|e| csv_error(path, e))?.clone();
         if header.is_empty() || header.iter().all(str::is_empty) {
             return Err(error(path, 1, "empty file".into()));

@@ -12,8 +12,8 @@ mod scenario;
 mod trajectory;
 
 pub use batch::{
-    is_runs_csv, read_runs_csv, write_runs_csv, BatchReport, BatchRows, FailureReport, RunRow,
-    SkippedReport, SweepBody, SweepPoint, SweepReport, RUN_COLUMNS,
+    is_runs_csv, parse_runs_csv, read_runs_csv, write_runs_csv, BatchReport, BatchRows,
+    FailureReport, RunRow, SkippedReport, SweepBody, SweepPoint, SweepReport, RUN_COLUMNS,
 };
 pub use check::{
     to_json_pretty, CheckBounds, CheckFrame, CheckReport, NarrowestPassage, SegmentLengths,
@@ -25,8 +25,8 @@ pub use scenario::{
     SimSpec, StartSpec, TargetSpec, VehicleSpec,
 };
 pub use trajectory::{
-    read_trajectory_csv, write_trajectory_csv, TrajectoryFile, AIRCRAFT_COLUMNS, BASE_COLUMNS,
-    EXTRA_COLUMNS,
+    parse_trajectory_csv, read_trajectory_csv, write_trajectory_csv, TrajectoryFile,
+    AIRCRAFT_COLUMNS, BASE_COLUMNS, EXTRA_COLUMNS,
 };
 
 use std::path::PathBuf;

@@ -107,6 +107,20 @@ pub struct TrajectoryFile {
 /// files with more columns (or without the extensions) read too.
 pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
     let table = crate::csv::Table::read(path, crate::MAX_TRAJECTORY_ROWS)?;
+    trajectory_from(path, table)
+}
+
+/// [`read_trajectory_csv`] on a file already in memory: `path` names it in errors, as the
+/// file's own path would.
+pub fn parse_trajectory_csv(path: &Path, bytes: &[u8]) -> Result<TrajectoryFile, InputError> {
+    let table = crate::csv::Table::from_reader(path, bytes, crate::MAX_TRAJECTORY_ROWS)?;
+    trajectory_from(path, table)
+}
+
+fn trajectory_from(
+    path: &Path,
+    table: crate::csv::Table<'_>,
+) -> Result<TrajectoryFile, InputError> {
     let bad = |line: usize, message: String| table.error(line, message);
     let col = |name: &str| table.col(name);
     let need = |name: &str| table.need(name);
@@ -218,4 +232,34 @@ pub fn read_trajectory_csv(path: &Path) -> Result<TrajectoryFile, InputError> {
         outcome,
         scenario,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_trajectory_in_memory_reads_as_the_file_does() {
+        let text = format!(
+            "{BASE_COLUMNS},{EXTRA_COLUMNS}\n\
+             0,0,0,0,0,0,STRAIGHT,0,100,,,,\n\
+             0.01,0,0.1,0,0.6,0.1,TARGET_HOLD,0,100,3,5,,\n\
+             0.02,0.01,0.2,1,0.6,0.2,TARGET_HOLD,0,100,3,5,reached,\n"
+        );
+        let dir = std::env::temp_dir().join(format!("mavguide-traj-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("t.csv");
+        std::fs::write(&p, &text).unwrap();
+        let from_file = read_trajectory_csv(&p).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let from_bytes = parse_trajectory_csv(&p, text.as_bytes()).unwrap();
+        assert_eq!(format!("{from_bytes:?}"), format!("{from_file:?}"));
+        assert_eq!(from_bytes.samples.len(), 3);
+        assert_eq!(from_bytes.transitions.len(), 2);
+        assert_eq!(from_bytes.outcome.as_deref(), Some("reached"));
+        let e = parse_trajectory_csv(Path::new("mem.csv"), b"t_s\n0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("mem.csv") && e.contains("east_m"), "{e}");
+    }
 }
