@@ -324,7 +324,9 @@ fn runs_from(path: &Path, table: crate::csv::Table<'_>) -> Result<Vec<RunRow>, I
         let heading = match chr.map(get).filter(|s| !s.is_empty()) {
             Some(r) => mavguide_core::Heading::from_radians(
                 r.parse::<f64>()
-                    .map_err(|_| bad(n, "`start_heading_rad` is not a number".into()))?,
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| bad(n, "`start_heading_rad` is not a finite number".into()))?,
             ),
             None => mavguide_core::Heading::from_degrees(num(chd, "start_heading_deg")?),
         };
@@ -406,6 +408,14 @@ mod tests {
         assert_eq!(from_bytes, from_file);
         assert_eq!(from_bytes.len(), 2);
         assert_eq!(from_bytes[1].outcome, "collided");
+        // Found by the fuzzer: an infinite start heading was read as one.
+        let header = RUNS.lines().next().unwrap();
+        let inf = format!("{header},start_heading_rad\n0,1,2,90,10,20,reached,reached,3.5,-inf\n");
+        let e = parse_runs_csv(&p, inf.as_bytes()).unwrap_err().to_string();
+        assert!(
+            e.contains("`start_heading_rad` is not a finite number"),
+            "{e}"
+        );
         let e = parse_runs_csv(Path::new("mem.csv"), b"index\n0\n")
             .unwrap_err()
             .to_string();

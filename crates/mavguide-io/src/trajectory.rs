@@ -154,8 +154,12 @@ fn trajectory_from(
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| bad(n, format!("`{name}` is not a finite number")))
         };
+        // An optional cell that is not a finite number ("inf" included) is read as absent,
+        // as an empty one is.
         let opt = |c: Option<usize>| -> Option<f64> {
-            c.and_then(|c| f.get(c)).and_then(|v| v.parse::<f64>().ok())
+            c.and_then(|c| f.get(c))
+                .and_then(|v| v.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
         };
         let state_name = f.get(cs).unwrap_or("");
         let state = mavguide_scenario::state_label(state_name)
@@ -257,6 +261,10 @@ mod tests {
         assert_eq!(from_bytes.samples.len(), 3);
         assert_eq!(from_bytes.transitions.len(), 2);
         assert_eq!(from_bytes.outcome.as_deref(), Some("reached"));
+        // Found by the fuzzer: an infinite target was read as one.
+        let inf = text.replace("STRAIGHT,0,100", "STRAIGHT,0,inf");
+        let t = parse_trajectory_csv(&p, inf.as_bytes()).unwrap();
+        assert!(t.samples.iter().all(|s| s.target.is_finite()));
         let e = parse_trajectory_csv(Path::new("mem.csv"), b"t_s\n0\n")
             .unwrap_err()
             .to_string();
