@@ -670,7 +670,13 @@ impl ScenarioFile {
         let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_owned());
         let start = StartSpec {
             position: Some([built.start.position.east, built.start.position.north]),
-            heading_deg: Some(built.start.heading.degrees()),
+            // Degrees as given: radians back to degrees and back again can move the heading by
+            // an ulp, and the run re-flown from this record would not be the run recorded.
+            heading_deg: Some(
+                self.start
+                    .heading_deg
+                    .unwrap_or_else(|| built.start.heading.degrees()),
+            ),
         };
         let target = match &built.target {
             TargetTrack::Fixed(p) => TargetSpec {
@@ -692,7 +698,7 @@ impl ScenarioFile {
             SensorConfig::Scan(g) => SensorSpec {
                 kind: Some(SensorKind::Scan),
                 range_m: Some(g.range_m),
-                fov_deg: Some(g.fov.degrees()),
+                fov_deg: Some(self.sensor.fov_deg.unwrap_or_else(|| g.fov.degrees())),
                 rays: Some(u32::from(g.rays)),
                 ..SensorSpec::default()
             },
@@ -811,6 +817,29 @@ capture_radius_m = 2.0
         assert_eq!(again.scenario, b.scenario);
         assert_eq!(b.scenario.sim.dt_s, 0.02);
         assert!((b.scenario.start.heading.degrees() - 90.0).abs() < 1e-12);
+    }
+
+    /// Found by the fuzzer: degrees to radians and back moved a heading of -1000 deg (and a
+    /// field of view of 2.3 deg) by an ulp, so the recorded scenario flew another flight.
+    #[test]
+    fn headings_and_fields_of_view_in_degrees_rebuild_exactly() {
+        for (heading, guidance) in [(-1e3, "thesis"), (1.5, "enhanced"), (357.8, "thesis")] {
+            let fov = if guidance == "enhanced" {
+                "[sensor]\nfov_deg = 2.3\n"
+            } else {
+                ""
+            };
+            let f = ScenarioFile::parse(&format!(
+                "map = \"m.geojson\"\n[target]\nposition = [0.0, 100.0]\n[start]\nheading_deg = {heading}\n{fov}[guidance]\nmode = \"{guidance}\"\n"
+            ))
+            .unwrap();
+            let b = f.build("test").unwrap();
+            let again = ScenarioFile::from_json(&b.resolved.to_json(), Path::new("x"))
+                .unwrap()
+                .build("again")
+                .unwrap();
+            assert_eq!(again.scenario, b.scenario, "{heading} {guidance}");
+        }
     }
 
     #[test]
