@@ -243,7 +243,8 @@ fn vehicle_violations(ws: &Workspace) -> Vec<String> {
     v
 }
 
-const FILE_CRATES: [&str; 4] = ["io", "maps", "osm", "cli"];
+/// The fuzzer reads its seed corpus and saves crashing inputs.
+const FILE_CRATES: [&str; 5] = ["io", "maps", "osm", "cli", "fuzz"];
 
 fn file_violations(ws: &Workspace) -> Vec<String> {
     let mut v = Vec::new();
@@ -255,7 +256,7 @@ fn file_violations(ws: &Workspace) -> Vec<String> {
             ws,
             &who,
             &["std::fs", "fs::", "File::", "OpenOptions", "read_dir"],
-            "only io, maps, osm and the CLI touch the file system",
+            "only io, maps, osm, the CLI and the fuzzer touch the file system",
         ));
     }
     v
