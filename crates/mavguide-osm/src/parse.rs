@@ -171,15 +171,34 @@ pub(crate) fn read_file(path: &Path) -> Result<RawOsm, OsmError> {
         }
         n
     };
-    if n == 0 {
+    let open = || File::open(path).map(BufReader::new).map_err(io_err);
+    match xml_encoding(path, &head[..n])? {
+        None => read_pbf(path, open()?),
+        Some(encoding) => read_xml(path, open()?, encoding),
+    }
+}
+
+/// Reads a whole file's `bytes` (`name` only labels errors), telling XML from PBF as
+/// [`read_file`] does: the same readers on a slice, for callers that hold the file in memory.
+pub(crate) fn read_bytes(name: &Path, bytes: &[u8]) -> Result<RawOsm, OsmError> {
+    match xml_encoding(name, &bytes[..bytes.len().min(64)])? {
+        None => read_pbf(name, bytes),
+        Some(encoding) => read_xml(name, bytes, encoding),
+    }
+}
+
+/// The encoding of a file starting with `head` if it is XML, `None` for PBF; an empty file and
+/// UTF-32 XML are errors.
+fn xml_encoding(path: &Path, head: &[u8]) -> Result<Option<XmlEncoding>, OsmError> {
+    if head.is_empty() {
         return Err(OsmError::Empty {
             path: path.to_path_buf(),
             message: "the file is empty".into(),
         });
     }
-    match sniff(&head[..n]) {
-        Sniff::Pbf => read_pbf(path),
-        Sniff::Xml(encoding) => read_xml(path, encoding),
+    match sniff(head) {
+        Sniff::Pbf => Ok(None),
+        Sniff::Xml(encoding) => Ok(Some(encoding)),
         Sniff::Utf32(name) => Err(unreadable_encoding(
             path,
             format!("this is XML in {name} (UTF-32)"),
@@ -198,12 +217,8 @@ fn corrupt(path: &Path, message: impl Into<String>) -> OsmError {
 /// Reads an `.osm.pbf` file with `osmpbf`. Decoding runs under `catch_unwind`: `osmpbf` is not
 /// panic-free on corrupt input (e.g. an out-of-range member type), and a bad file must be an
 /// error, not a crash.
-fn read_pbf(path: &Path) -> Result<RawOsm, OsmError> {
-    let file = File::open(path).map_err(|source| OsmError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let reader = osmpbf::ElementReader::new(BufReader::new(file));
+fn read_pbf(path: &Path, source: impl Read + Send) -> Result<RawOsm, OsmError> {
+    let reader = osmpbf::ElementReader::new(source);
     let mut raw = RawOsm::default();
     let mut bad: Option<String> = None;
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -461,12 +476,12 @@ enum Open {
 /// with the closing `</osm>` tag, so that a truncated file is an error rather than a partial
 /// city. Its XML declaration may name no encoding but UTF-8 or US-ASCII, unless a byte order
 /// mark or UTF-16's zero bytes show what it is ([`check_declared_encoding`]).
-fn read_xml(path: &Path, encoding: XmlEncoding) -> Result<RawOsm, OsmError> {
+fn read_xml(path: &Path, source: impl Read, encoding: XmlEncoding) -> Result<RawOsm, OsmError> {
     let io_err = |source| OsmError::Io {
         path: path.to_path_buf(),
         source,
     };
-    let mut input = BufReader::new(File::open(path).map_err(io_err)?);
+    let mut input = BufReader::new(source);
     match encoding {
         XmlEncoding::Utf8 { .. } => {
             xml_events(path, quick_xml::Reader::from_reader(input), encoding)
