@@ -1,7 +1,7 @@
 //! `mavguide analyze`: the 6-DOF aircraft's trim, step response, turn capability, modes and
 //! loops.
 
-use super::outputs::{self, Kind, Output};
+use super::outputs::{self, Output};
 use super::{print_json, write_picture};
 use crate::args::{AircraftArgs, AnalyzeArgs, AnalyzeWhat, PictureArgs};
 use crate::Failure;
@@ -137,14 +137,7 @@ pub(super) fn analyze(a: AnalyzeArgs) -> Result<(), Failure> {
         } => {
             let inputs: Vec<&Path> = aircraft.params.iter().map(|p| p.as_path()).collect();
             if let Some(path) = &plot {
-                outputs::check(
-                    &inputs,
-                    &[Output {
-                        path,
-                        flag: "--plot",
-                        kind: Kind::Picture,
-                    }],
-                )?;
+                outputs::check(&inputs, &[Output::picture("--plot", Some(path))])?;
             }
             let p = aircraft_params(&aircraft)?;
             let r = mavguide_mav6dof::loops(&p).map_err(bad)?;

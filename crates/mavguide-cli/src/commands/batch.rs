@@ -1,6 +1,6 @@
 //! `mavguide batch`: the thesis's protocol, random pairs, sweeps.
 
-use super::outputs::{self, Kind, Output};
+use super::outputs::{self, Output};
 use super::{apply_flags, input, read_map, write_file, write_picture};
 use crate::args::{BatchArgs, ProtocolArg};
 use crate::Failure;
@@ -102,25 +102,10 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
     outputs::check(
         &inputs,
         &[
-            a.out.as_deref().map(|p| Output {
-                path: p,
-                flag: "--out",
-                kind: Kind::File,
-            }),
-            a.plot.as_deref().map(|p| Output {
-                path: p,
-                flag: "--plot",
-                kind: Kind::Picture,
-            }),
-            a.report.as_deref().map(|p| Output {
-                path: p,
-                flag: "--report",
-                kind: Kind::File,
-            }),
-        ]
-        .into_iter()
-        .flatten()
-        .collect::<Vec<_>>(),
+            Output::file("--out", a.out.as_deref()),
+            Output::picture("--plot", a.plot.as_deref()),
+            Output::file("--report", a.report.as_deref()),
+        ],
     )?;
     let map = read_map(&map_path, &a.map_args)?;
     let world = &map.world;

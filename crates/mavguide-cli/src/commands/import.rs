@@ -1,6 +1,6 @@
 //! `mavguide import osm`: OpenStreetMap buildings to a local-frame GeoJSON.
 
-use super::outputs::{self, Kind, Output};
+use super::outputs::{self, Output};
 use super::{input, map_options, write_file};
 use crate::args::{ImportArgs, ImportWhat, OsmArgs};
 use crate::Failure;
@@ -22,14 +22,7 @@ fn osm(a: OsmArgs) -> Result<(), Failure> {
             a.input.display()
         )));
     }
-    outputs::check(
-        &[&a.input],
-        &[Output {
-            path: &a.output,
-            flag: "--output",
-            kind: Kind::File,
-        }],
-    )?;
+    outputs::check(&[&a.input], &[Output::file("--output", Some(&a.output))])?;
     let opts = map_options(&a.map_args)?;
     let (map, report) = mavguide_maps::load_osm(&a.input, &opts).map_err(input)?;
     if !a.quiet {

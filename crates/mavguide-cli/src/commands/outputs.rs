@@ -22,6 +22,26 @@ pub(crate) struct Output<'a> {
     pub kind: Kind,
 }
 
+impl<'a> Output<'a> {
+    /// The file `flag` writes, if it was given.
+    pub fn file(flag: &'static str, path: Option<&'a Path>) -> Option<Self> {
+        path.map(|path| Output {
+            path,
+            flag,
+            kind: Kind::File,
+        })
+    }
+
+    /// The picture `flag` writes, if it was given.
+    pub fn picture(flag: &'static str, path: Option<&'a Path>) -> Option<Self> {
+        path.map(|path| Output {
+            path,
+            flag,
+            kind: Kind::Picture,
+        })
+    }
+}
+
 /// Where `p` is on disk, as far as it can be told: the canonical path of the file, or of its
 /// directory with its name when it does not exist yet.
 fn identity(p: &Path) -> PathBuf {
@@ -39,9 +59,11 @@ fn identity(p: &Path) -> PathBuf {
 }
 
 /// Refuses (exit 2) an output whose kind its path does not fit, one that is also an input,
-/// and two outputs that are one file. `inputs` are the files the command reads.
-pub(crate) fn check(inputs: &[&Path], outputs: &[Output<'_>]) -> Result<(), Failure> {
-    for o in outputs {
+/// and two outputs that are one file. `inputs` are the files the command reads; `outputs` the
+/// files it writes (`None`: a flag not given).
+pub(crate) fn check(inputs: &[&Path], outputs: &[Option<Output<'_>>]) -> Result<(), Failure> {
+    let outputs: Vec<&Output<'_>> = outputs.iter().flatten().collect();
+    for o in &outputs {
         if o.kind == Kind::Picture && mavguide_plot::Format::from_path(o.path).is_none() {
             return Err(Failure::Input(format!(
                 "{}: {}: the picture must be .svg or .png",
@@ -52,7 +74,7 @@ pub(crate) fn check(inputs: &[&Path], outputs: &[Output<'_>]) -> Result<(), Fail
     }
     let ins: Vec<(PathBuf, &Path)> = inputs.iter().map(|p| (identity(p), *p)).collect();
     let mut seen: Vec<(PathBuf, &Output<'_>)> = Vec::new();
-    for o in outputs {
+    for &o in &outputs {
         let id = identity(o.path);
         if let Some((_, i)) = ins.iter().find(|(x, _)| *x == id) {
             return Err(Failure::Input(format!(

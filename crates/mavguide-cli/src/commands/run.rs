@@ -1,6 +1,6 @@
 //! `mavguide run`: one flight.
 
-use super::outputs::{self, Kind, Output};
+use super::outputs::{self, Output};
 use super::{apply_flags, input, read_map, write_file, write_picture};
 use crate::args::RunArgs;
 use crate::Failure;
@@ -35,25 +35,10 @@ pub(super) fn run(a: RunArgs) -> Result<(), Failure> {
     outputs::check(
         &inputs,
         &[
-            a.trajectory.as_deref().map(|p| Output {
-                path: p,
-                flag: "--trajectory",
-                kind: Kind::File,
-            }),
-            a.plot.as_deref().map(|p| Output {
-                path: p,
-                flag: "--plot",
-                kind: Kind::Picture,
-            }),
-            a.report.as_deref().map(|p| Output {
-                path: p,
-                flag: "--report",
-                kind: Kind::File,
-            }),
-        ]
-        .into_iter()
-        .flatten()
-        .collect::<Vec<_>>(),
+            Output::file("--trajectory", a.trajectory.as_deref()),
+            Output::picture("--plot", a.plot.as_deref()),
+            Output::file("--report", a.report.as_deref()),
+        ],
     )?;
     built.scenario.sim.record_trajectory =
         a.trajectory.is_some() || a.plot.is_some() || a.report.is_some();

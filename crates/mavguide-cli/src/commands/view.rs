@@ -5,7 +5,7 @@
 //! the map, the sensor and the settings come from there unless `--map` / `--scenario` say
 //! otherwise. Re-flown flights (a run JSON, a runs CSV) must reproduce what was recorded.
 
-use super::outputs::{self, Kind, Output};
+use super::outputs::{self, Output};
 use super::{input, read_map, write_file, write_picture};
 use crate::args::{MapArgs, PictureArgs, PlotArgs, PlotKind, ReportArgs};
 use crate::Failure;
@@ -253,14 +253,7 @@ pub(super) fn plot(a: PlotArgs) -> Result<(), Failure> {
     let mut inputs = vec![a.input.as_path()];
     inputs.extend(a.scenario.as_deref());
     inputs.extend(a.map.as_deref());
-    outputs::check(
-        &inputs,
-        &[Output {
-            path: &a.output,
-            flag: "--output",
-            kind: Kind::Picture,
-        }],
-    )?;
+    outputs::check(&inputs, &[Output::picture("--output", Some(&a.output))])?;
     let (map, saved) = load(
         &a.input,
         a.scenario.as_deref(),
@@ -328,14 +321,7 @@ pub(super) fn report(a: ReportArgs) -> Result<(), Failure> {
     let mut inputs = vec![a.input.as_path()];
     inputs.extend(a.scenario.as_deref());
     inputs.extend(a.map.as_deref());
-    outputs::check(
-        &inputs,
-        &[Output {
-            path: &a.output,
-            flag: "--output",
-            kind: Kind::File,
-        }],
-    )?;
+    outputs::check(&inputs, &[Output::file("--output", Some(&a.output))])?;
     let (map, saved) = load(
         &a.input,
         a.scenario.as_deref(),
