@@ -672,6 +672,8 @@ fn xml_events<R: std::io::BufRead>(
     let mut depth = 0usize;
     let mut saw_osm = false;
     let mut closed_osm = false;
+    // Inside an Overpass API `<remark>` (it reports there a query that did not finish).
+    let mut in_remark = false;
     loop {
         let pos = reader.buffer_position();
         let ev = reader.read_event_into(&mut buf).map_err(|e| match e {
@@ -706,6 +708,7 @@ fn xml_events<R: std::io::BufRead>(
                     xml_root(&e, closed_osm).map_err(at)?;
                     saw_osm = true;
                 } else {
+                    in_remark = depth == 2 && e.name().as_ref() == "remark";
                     xml_open(&e, &mut open, &mut raw, depth).map_err(at)?;
                 }
             }
@@ -723,6 +726,7 @@ fn xml_events<R: std::io::BufRead>(
             }
             Event::End(_) => {
                 if depth == 2 {
+                    in_remark = false;
                     xml_close(&mut open, &mut raw).map_err(at)?;
                 }
                 if depth == 1 {
@@ -732,6 +736,19 @@ fn xml_events<R: std::io::BufRead>(
             }
             Event::Text(t) if depth == 0 && !t.trim_ascii().is_empty() => {
                 return Err(outside());
+            }
+            Event::Text(t) if in_remark => {
+                let text = t.trim_ascii();
+                if text.contains("runtime error") {
+                    return Err(corrupt(
+                        path,
+                        format!(
+                            "an incomplete Overpass API answer: its <remark> says \"{text}\"; \
+                             the query did not finish, so buildings may be missing (ask for a \
+                             smaller area or a longer [timeout:])"
+                        ),
+                    ));
+                }
             }
             Event::CData(_) | Event::GeneralRef(_) if depth == 0 => return Err(outside()),
             Event::Eof => break,

@@ -1079,3 +1079,38 @@ fn bytes_in_memory_import_as_the_file_does() {
         assert!(err.to_string().starts_with("memory.osm.pbf: "), "{err}");
     }
 }
+
+#[test]
+fn an_overpass_answer_that_did_not_finish_is_an_error_naming_the_file() {
+    // Overpass API reports a query that ran out of time or memory in a <remark> inside a
+    // well-formed <osm>: what came before it is only part of the city.
+    let dir = tempfile::tempdir().unwrap();
+    let good = Xml::new()
+        .square(1, 0.0, 0.0, 10.0, B)
+        .write(&dir, "whole.osm");
+    let text = std::fs::read_to_string(&good).unwrap();
+    let with_remark =
+        |remark: &str| text.replace("</osm>", &format!("  <remark>{remark}</remark>\n</osm>"));
+    let cut = dir.path().join("cut.osm");
+    std::fs::write(
+        &cut,
+        with_remark(
+            " runtime error: Query timed out in &quot;query&quot; at line 3 after 26 seconds. ",
+        ),
+    )
+    .unwrap();
+    let err = read_osm(&cut, &OsmOptions::default(), &enu).unwrap_err();
+    assert!(matches!(err, OsmError::Corrupt { .. }), "{err}");
+    let msg = err.to_string();
+    assert!(msg.contains("cut.osm"), "{msg}");
+    assert!(msg.contains("incomplete Overpass API answer"), "{msg}");
+    // A remark that is no error (Overpass's "runtime remark") leaves the city as it is.
+    let noted = dir.path().join("noted.osm");
+    std::fs::write(
+        &noted,
+        with_remark("runtime remark: Timeout is 180 and maxsize is 536870912."),
+    )
+    .unwrap();
+    let city = read_osm(&noted, &OsmOptions::default(), &enu).unwrap();
+    assert_eq!(city.features.len(), 1);
+}
