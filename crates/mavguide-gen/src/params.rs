@@ -186,6 +186,15 @@ impl FromStr for Preset {
 pub(crate) const MIN_ARM_M: f64 = 8.0;
 
 impl CityParams {
+    /// The same city at the same density, its area grown (or shrunk) to hold about `walls`
+    /// wall segments: the benches' cities of 10^3 to 10^6 walls.
+    pub fn scaled_to(mut self, walls: usize) -> CityParams {
+        let k = (walls as f64 / self.obstacles as f64).sqrt();
+        self.area_m = (self.area_m.0 * k, self.area_m.1 * k);
+        self.obstacles = walls;
+        self
+    }
+
     /// The area as `[west, south, east, north]`.
     pub fn area_bounds(&self) -> [f64; 4] {
         [

@@ -237,3 +237,15 @@ fn custom_wide_streets_are_respected() {
     assert!(narrowest_passage(&world).unwrap().narrowest_m >= 30.0);
     assert_eq!(world.stats().obstacles, 150);
 }
+
+#[test]
+fn a_scaled_city_keeps_its_density() {
+    let p = Preset::ThesisEnv1.params();
+    let big = p.clone().scaled_to(4 * p.obstacles);
+    assert_eq!(big.obstacles, 4 * p.obstacles);
+    assert_eq!(big.area_m, (2.0 * p.area_m.0, 2.0 * p.area_m.1));
+    assert_eq!(big.origin_m, p.origin_m);
+    let city = generate_city(&big, 1).unwrap();
+    let walls = build(city.features).stats().obstacles as f64;
+    within(walls, 4.0 * p.obstacles as f64, "walls of the scaled city");
+}

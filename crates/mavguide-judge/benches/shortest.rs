@@ -47,15 +47,6 @@ fn city(params: &mavguide_gen::CityParams, seed: u64) -> (World, [f64; 4]) {
     (world, area)
 }
 
-/// The harvard-like preset scaled up (same density) to about `walls` walls.
-fn big_params(walls: usize) -> mavguide_gen::CityParams {
-    let mut p = Preset::HarvardLike.params();
-    let k = (walls as f64 / p.obstacles as f64).sqrt();
-    p.area_m = (p.area_m.0 * k, p.area_m.1 * k);
-    p.obstacles = walls;
-    p
-}
-
 /// Runs `pairs` once, printing the time and what the search did.
 fn timed_pass(label: &str, world: &World, pairs: &[(Vec2, Vec2)]) {
     let t0 = Instant::now();
@@ -122,7 +113,7 @@ fn harvard(c: &mut Criterion) {
 
 fn big(c: &mut Criterion) {
     let t0 = Instant::now();
-    let (world, area) = city(&big_params(100_000), 1);
+    let (world, area) = city(&Preset::HarvardLike.params().scaled_to(100_000), 1);
     println!(
         "big city: {} walls, generated and built in {:.1} s",
         world.obstacles().len(),

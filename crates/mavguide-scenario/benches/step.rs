@@ -15,10 +15,7 @@ use mavguide_world::{BuildOptions, World};
 use std::time::Instant;
 
 fn city(walls: usize) -> (World, [f64; 4]) {
-    let mut p = Preset::HarvardLike.params();
-    let k = (walls as f64 / p.obstacles as f64).sqrt();
-    p.area_m = (p.area_m.0 * k, p.area_m.1 * k);
-    p.obstacles = walls;
+    let p = Preset::HarvardLike.params().scaled_to(walls);
     let city = generate_city(&p, 1).expect("city generates");
     let area = city.area;
     let (world, _) = World::build(city.features, &BuildOptions::default()).expect("valid city");
