@@ -470,18 +470,20 @@ pub enum SensorModelArg {
     Exact,
 }
 
+/// One finite number of a comma-separated list.
+fn finite(t: &str) -> Result<f64, String> {
+    t.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("`{}` is not a finite number", t.trim()))
+}
+
 fn parse_pair(s: &str) -> Result<(f64, f64), String> {
     let (a, b) = s
         .split_once(',')
         .ok_or_else(|| format!("expected two numbers separated by a comma, got `{s}`"))?;
-    let num = |t: &str| {
-        t.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("`{}` is not a finite number", t.trim()))
-    };
-    Ok((num(a)?, num(b)?))
+    Ok((finite(a)?, finite(b)?))
 }
 
 fn parse_triple(s: &str) -> Result<(f64, f64, f64), String> {
@@ -491,27 +493,11 @@ fn parse_triple(s: &str) -> Result<(f64, f64, f64), String> {
             "expected three numbers separated by commas, got `{s}`"
         ));
     };
-    let num = |t: &str| {
-        t.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("`{}` is not a finite number", t.trim()))
-    };
-    Ok((num(a)?, num(b)?, num(c)?))
+    Ok((finite(a)?, finite(b)?, finite(c)?))
 }
 
 fn parse_area(s: &str) -> Result<(f64, f64, f64, f64), String> {
-    let v: Vec<f64> = s
-        .split(',')
-        .map(|t| {
-            t.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("`{}` is not a finite number", t.trim()))
-        })
-        .collect::<Result<_, _>>()?;
+    let v: Vec<f64> = s.split(',').map(finite).collect::<Result<_, _>>()?;
     match v[..] {
         [w, s, e, n] if w < e && s < n => Ok((w, s, e, n)),
         [_, _, _, _] => Err("expected W < E and S < N".into()),

@@ -72,7 +72,7 @@ pub fn refly(
             target: row.target,
         };
         let (record, flight) = judge_and_fly(world, &prepared, &judge, &planned)?;
-        let time = (record.verdict.time_s * 1e6).round() / 1e6;
+        let time = mavguide_sim::round_micro(record.verdict.time_s);
         if record.verdict.outcome.name() != row.outcome || time != row.time_s {
             return Err(BatchError(format!(
                 "run {} does not reproduce ({} after {} s recorded, {} after {} s now): \

@@ -31,7 +31,9 @@ pub const RUN_COLUMNS: &[Column] = &[
     ("target_north_m", |r| num(r.target.north)),
     ("outcome", |r| r.verdict.outcome.name().to_owned()),
     ("class", |r| r.class.name().to_owned()),
-    ("time_s", |r| num((r.verdict.time_s * 1e6).round() / 1e6)),
+    ("time_s", |r| {
+        num(mavguide_sim::round_micro(r.verdict.time_s))
+    }),
     ("path_length_m", |r| num(r.verdict.path_length_m)),
     ("min_clearance_m", |r| num(r.verdict.min_clearance_m)),
     ("min_target_distance_m", |r| {

@@ -30,7 +30,7 @@ impl<'a> RunReport<'a> {
             verdict: &result.verdict,
             transitions: &result.transitions,
             state_sequence: result.transitions.iter().map(|t| t.to.name).collect(),
-            memory_full_at_s: result.memory_full_at_s.map(|t| (t * 1e6).round() / 1e6),
+            memory_full_at_s: result.memory_full_at_s.map(mavguide_sim::round_micro),
             scenario: scenario.map(crate::ScenarioFile::to_json),
         }
     }

@@ -131,8 +131,9 @@ pub struct TransitionRecord {
     pub heading: Heading,
 }
 
-/// Step times are `k * dt`: written without the binary-fraction tail (8.100000000000001).
-fn round_micro(t_s: f64) -> f64 {
+/// A step time `k * dt` as it is written everywhere, rounded to the microsecond: without the
+/// binary-fraction tail (8.100000000000001).
+pub fn round_micro(t_s: f64) -> f64 {
     (t_s * 1e6).round() / 1e6
 }
 

@@ -98,7 +98,7 @@ fn load(
         recorded.sim.record_trajectory = true;
         let result = mavguide_scenario::fly(&loaded.world, &recorded)
             .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?;
-        let time = (result.verdict.time_s * 1e6).round() / 1e6;
+        let time = mavguide_sim::round_micro(result.verdict.time_s);
         if result.verdict.outcome.name() != run.outcome || time != run.time_s {
             return Err(Failure::Input(format!(
                 "{}: the run does not reproduce ({} after {} s recorded, {} after {} s now): another map or map options?",
