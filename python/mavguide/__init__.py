@@ -37,6 +37,8 @@ __all__ = [
     "World",
     "Run",
     "fly",
+    "Observation",
+    "Agent",
     "batch",
     "compare",
     "plot",
@@ -411,10 +413,42 @@ def fly(scenario: Union[None, PathLike, Table] = None, **fields: Any) -> Run:
     ``World``), ``start={"position": [e, n], "heading_deg": h}``,
     ``target={"position": [e, n]}`` (or ``{"track": [[t, e, n], ...]}``), ``sensor``,
     ``guidance={"mode": "enhanced", ...}`` (or ``guidance="enhanced"``), ``vehicle``, ``sim``.
+
+    ``guidance`` may also be your own guidance (docs/python.md "Your own guidance"): a
+    callable ``f(obs) -> yaw_rate`` or an object with ``step(obs) -> yaw_rate`` (rad/s,
+    positive to the right), flown in the same simulator and judged the same way.
     """
+    agent = fields.pop("guidance") if _is_agent(fields.get("guidance")) else None
     table, origin, world = _scenario(scenario, fields)
     inner = world._inner if world is not None else None
-    return Run(_mavguide.fly(table, origin, inner))
+    return Run(_mavguide.fly(table, origin, inner, agent))
+
+
+#: Your own guidance: a callable ``f(obs) -> yaw_rate`` or an object with ``step(obs)`` (and,
+#: optionally, ``reset()``, called before each flight); ``obs`` is an ``Observation``.
+Agent = Any
+
+#: The observation an agent's step reads (docs/python.md "Your own guidance").
+Observation = _mavguide.Observation
+
+
+def _is_agent(g: Any) -> bool:
+    """A Python guidance, rather than a mode's name or a ``guidance`` table."""
+    return (
+        g is not None
+        and not isinstance(g, (str, Mapping))
+        and (callable(g) or hasattr(g, "step"))
+    )
+
+
+def _agent_name(g: Any) -> str:
+    """How a comparison's ``guidance`` column names a Python guidance: its ``name``
+    attribute, else its ``__name__`` (a function, a class), else its class's name."""
+    name = getattr(g, "name", None)
+    if isinstance(name, str):
+        return name
+    name = getattr(g, "__name__", None)
+    return name if isinstance(name, str) else type(g).__name__
 
 
 def _write(path: PathLike, data: Union[bytes, str]) -> None:
@@ -503,7 +537,7 @@ def batch(
     runs: int = 64,
     seed: int = 1,
     min_distance: float = 100.0,
-    guidance: Union[None, str, Table] = None,
+    guidance: Union[None, str, Table, Agent] = None,
     vehicle: Union[None, str, Table] = None,
     sensor: Union[None, str, Table] = None,
     range: Optional[float] = None,
@@ -511,6 +545,7 @@ def batch(
     max_time: Optional[float] = None,
     threads: Optional[int] = None,
     progress: bool = False,
+    shard: Optional[Tuple[int, int]] = None,
 ) -> pd.DataFrame:
     """Flies a batch, as ``mavguide batch`` does, and returns its runs CSV (``--out``) as a
     DataFrame, one row per run; the summary (``--json``'s object) is in ``.attrs["summary"]``.
@@ -520,9 +555,14 @@ def batch(
     ``random``: ``runs`` pairs from ``seed`` at least ``min_distance`` apart), ``guidance``,
     ``vehicle``, ``sensor``, ``range``, ``sensor_model``, ``max_time``, ``threads``.
     ``scenario`` (a file or a dict) gives the other settings; the protocol sets starts and
-    targets. The runs fly without the GIL; ``progress=True`` shows a progress bar."""
+    targets. The runs fly without the GIL; ``progress=True`` shows a progress bar.
+    ``shard=(k, n)`` flies slice ``k`` of ``n`` only, as ``--shard K/N`` does.
+
+    ``guidance`` may be your own guidance (see ``fly``): its runs fly one after another, with
+    the GIL, and the file records no scenario for them."""
+    agent = guidance if _is_agent(guidance) else None
     overrides = _flag_fields(
-        guidance=guidance,
+        guidance=None if agent is not None else guidance,
         vehicle=vehicle,
         sensor=sensor,
         range=range,
@@ -549,6 +589,8 @@ def batch(
                 min_distance=float(min_distance),
                 threads=threads,
                 progress=bar,
+                agent=agent,
+                shard=None if shard is None else (int(shard[0]), int(shard[1])),
             )
             frame = _runs_frame(_read_csv_text(out))
     finally:
@@ -585,7 +627,7 @@ def compare(
     scenario: Union[None, PathLike, Table] = None,
     *,
     map: Union[PathLike, World, Sequence[Union[PathLike, World]]],
-    guidance: Union[None, str, Sequence[str]] = None,
+    guidance: Union[None, str, Agent, Sequence[Any], Mapping[str, Agent]] = None,
     protocol: str = "perimeter",
     spacing: float = 25.0,
     area: Optional[Window] = None,
@@ -605,13 +647,12 @@ def compare(
     columns) as a DataFrame; the summary (``--json``'s object) is in ``.attrs["summary"]``.
 
     ``map`` is one map or a list (paths or ``World`` objects); ``guidance`` the modes, a list
-    or ``"thesis,enhanced"`` (default: every mode). The other keyword arguments are
-    ``batch``'s."""
+    or ``"thesis,enhanced"`` (default: every mode). A list may hold your own guidance beside
+    the modes (see ``fly``), named in the ``guidance`` column by its ``name`` or ``__name__``,
+    or as ``(name, guidance)``; a dict maps names to guidance. The other keyword arguments
+    are ``batch``'s."""
     maps = [map] if isinstance(map, (str, os.PathLike, World)) else list(map)
-    if isinstance(guidance, str):
-        modes: Optional[List[str]] = [m.strip() for m in guidance.split(",") if m.strip()]
-    else:
-        modes = None if guidance is None else [str(m) for m in guidance]
+    modes = _entries(guidance)
     overrides = _flag_fields(
         vehicle=vehicle,
         sensor=sensor,
@@ -648,6 +689,33 @@ def compare(
             bar.close()
     frame.attrs["summary"] = summary
     return frame
+
+
+def _entries(guidance: Any) -> Optional[List[Any]]:
+    """A comparison's entries: modes by name, and Python guidance as (name, guidance)."""
+    if guidance is None:
+        return None
+    if isinstance(guidance, str):
+        return [m.strip() for m in guidance.split(",") if m.strip()]
+    if isinstance(guidance, Mapping):
+        return [
+            str(v) if isinstance(v, str) else (str(k), v) for k, v in guidance.items()
+        ]
+    if _is_agent(guidance):
+        return [(_agent_name(guidance), guidance)]
+    out: List[Any] = []
+    for g in guidance:
+        if isinstance(g, str):
+            out.append(g)
+        elif isinstance(g, tuple) and len(g) == 2 and isinstance(g[0], str):
+            out.append(g)
+        elif _is_agent(g):
+            out.append((_agent_name(g), g))
+        else:
+            raise InputError(
+                f"guidance: expected a mode's name or a Python guidance, got {g!r}"
+            )
+    return out
 
 
 def _window(area: Optional[Sequence[float]]) -> Optional[Window]:

@@ -61,6 +61,26 @@ class Flight:
     ) -> bytes: ...
     def html_report(self) -> str: ...
     def world(self) -> World: ...
+    @property
+    def by_agent(self) -> bool: ...
+
+class Observation:
+    t_s: float
+    position: Tuple[float, float]
+    heading_rad: float
+    yaw_rate_rps: float
+    target: Tuple[float, float]
+    target_distance_m: float
+    target_bearing_rad: float
+    target_radius_m: float
+    wind: Tuple[float, float]
+    max_yaw_rate_rps: float
+    ranges: Optional[np.ndarray]
+    ray_offsets_rad: Optional[np.ndarray]
+    line_of_sight_m: Optional[float]
+    direct_path_m: Optional[float]
+    line_of_sight_wall: Optional[Tuple[Tuple[float, float], Tuple[float, float]]]
+    direct_path_wall: Optional[Tuple[Tuple[float, float], Tuple[float, float]]]
 
 class FlightEnvs:
     def __init__(
@@ -106,7 +126,12 @@ class FlightEnvs:
     def picture(self, index: int, size: Tuple[int, int]) -> np.ndarray: ...
 
 def read_scenario(path: str) -> Dict[str, Any]: ...
-def fly(table: Dict[str, Any], origin: str, world: Optional[World] = None) -> Flight: ...
+def fly(
+    table: Dict[str, Any],
+    origin: str,
+    world: Optional[World] = None,
+    agent: Optional[Any] = None,
+) -> Flight: ...
 def batch(
     table: Dict[str, Any],
     origin: str,
@@ -121,6 +146,8 @@ def batch(
     min_distance: float,
     threads: Optional[int],
     progress: Optional[_Progress] = None,
+    agent: Optional[Any] = None,
+    shard: Optional[Tuple[int, int]] = None,
 ) -> Dict[str, Any]: ...
 def compare(
     table: Dict[str, Any],
@@ -128,7 +155,7 @@ def compare(
     maps: Sequence[Tuple[str, Optional[World]]],
     out: str,
     *,
-    guidance: Optional[List[str]],
+    guidance: Optional[List[Any]],
     protocol: str,
     spacing: float,
     area: Optional[Tuple[float, float, float, float]],

@@ -159,6 +159,54 @@ pub fn run_batch(
     })
 }
 
+/// A guidance flown from outside mavguide (a Python callable, a script) in a batch, in the
+/// place of the scenario's own: told when each run starts, and asked when it ends whether its
+/// steps went well (an agent cannot fail a step: it records its failure and reports it here).
+pub trait Agent {
+    /// The guidance that flies the runs.
+    fn guidance(&mut self) -> &mut dyn mavguide_core::Guidance;
+    /// Run `run` is about to fly.
+    fn start_run(&mut self, run: &PlannedRun) -> Result<(), BatchError>;
+    /// The run that started last has ended.
+    fn end_run(&mut self) -> Result<(), BatchError>;
+}
+
+/// [`run_batch`] with `agent` flying every run, one after another on the calling thread (an
+/// agent may hold a lock, as Python's), judged the same way: the runs of `plan` with the
+/// sensor, vehicle, faults and sim settings of `prepared` (by [`Scenario::prepare_agent`]; its
+/// guidance mode is not flown).
+pub fn run_batch_agent(
+    world: &World,
+    prepared: &Prepared<'_>,
+    plan: &Plan,
+    agent: &mut dyn Agent,
+    on_done: &dyn Fn(),
+) -> Result<BatchResult, BatchError> {
+    let judge = Judge::new(world, prepared)?;
+    let mut runs = Vec::with_capacity(plan.runs.len());
+    for planned in &plan.runs {
+        let (record, _) = judge_then(world, &judge, planned, |planned| {
+            agent.start_run(planned)?;
+            let flown = prepared.fly_run_with(
+                world,
+                planned.start,
+                planned.target,
+                true,
+                planned.index as u64,
+                agent.guidance(),
+            );
+            agent.end_run()?;
+            flown.map_err(|e| BatchError(format!("run {}: {e}", planned.index)))
+        })?;
+        runs.push(record);
+        on_done();
+    }
+    Ok(BatchResult {
+        runs,
+        skipped: plan.skipped.clone(),
+    })
+}
+
 /// Flies one planned run with `template`'s settings, as [`run_batch`] does, and returns both its
 /// record and the whole flight (every step recorded): to re-fly runs of a batch for a report or a
 /// picture, the same flight bit for bit.
@@ -226,11 +274,31 @@ pub(crate) fn judge_and_fly(
     judge: &Judge<'_>,
     planned: &PlannedRun,
 ) -> Result<(RunRecord, Option<mavguide_sim::FlightResult>), BatchError> {
+    judge_then(world, judge, planned, |planned| {
+        prepared
+            .fly_run(
+                world,
+                planned.start,
+                planned.target,
+                true,
+                planned.index as u64,
+            )
+            .map_err(|e| BatchError(format!("run {}: {e}", planned.index)))
+    })
+}
+
+/// Judges a planned run and, if it can be flown, flies it by `fly` (every step recorded).
+fn judge_then(
+    world: &World,
+    judge: &Judge<'_>,
+    planned: &PlannedRun,
+    fly: impl FnOnce(&PlannedRun) -> Result<mavguide_sim::FlightResult, BatchError>,
+) -> Result<(RunRecord, Option<mavguide_sim::FlightResult>), BatchError> {
     let (optimal, infeasible) = judge.judge(world, planned);
     if let Some(why) = infeasible {
         return Ok((infeasible_record(planned, optimal, why), None));
     }
-    let (mut record, flight) = fly_prepared(world, prepared, planned)?;
+    let (mut record, flight) = record_of(world, planned, fly(planned)?);
     record.optimal_length_m = optimal;
     record.spl = optimal.map(|l| {
         let s = if record.verdict.outcome == Outcome::Reached {
@@ -269,20 +337,12 @@ fn infeasible_record(planned: &PlannedRun, optimal: Option<f64>, why: String) ->
     }
 }
 
-fn fly_prepared(
+/// The record of `planned`'s flight `result` (before the judge's optimum is added).
+fn record_of(
     world: &World,
-    prepared: &Prepared<'_>,
     planned: &PlannedRun,
-) -> Result<(RunRecord, mavguide_sim::FlightResult), BatchError> {
-    let result = prepared
-        .fly_run(
-            world,
-            planned.start,
-            planned.target,
-            true,
-            planned.index as u64,
-        )
-        .map_err(|e| BatchError(format!("run {}: {e}", planned.index)))?;
+    result: mavguide_sim::FlightResult,
+) -> (RunRecord, mavguide_sim::FlightResult) {
     let mut path: Vec<Vec2> = result
         .trajectory
         .iter()
@@ -320,5 +380,5 @@ fn fly_prepared(
         infeasible: None,
         path,
     };
-    Ok((record, result))
+    (record, result)
 }

@@ -37,6 +37,18 @@ pub struct Plan {
     pub skipped: Vec<Skipped>,
 }
 
+impl Plan {
+    /// Keeps slice `k` of `n` (1-based; `batch --shard K/N`): the runs whose index is `k - 1`
+    /// modulo `n`, so that every slice gets runs from all over the plan. The skipped starts
+    /// stay with the first slice only, so that the slices together report each once.
+    pub fn keep_shard(&mut self, k: usize, n: usize) {
+        self.runs.retain(|r| r.index % n == k - 1);
+        if k != 1 {
+            self.skipped.clear();
+        }
+    }
+}
+
 /// The most runs one batch may plan.
 pub const MAX_RUNS: usize = 100_000;
 

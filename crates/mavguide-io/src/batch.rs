@@ -425,8 +425,8 @@ pub struct CompareMap {
 /// One guidance mode's summary in a [`CompareMap`].
 #[derive(Debug, Clone, Serialize)]
 pub struct CompareEntry {
-    /// The mode's name.
-    pub mode: &'static str,
+    /// The mode's name (or a Python guidance's, from the Python package).
+    pub mode: String,
     /// Its batch summary, as `batch --json` gives it.
     #[serde(flatten)]
     pub report: BatchReport,

@@ -134,7 +134,7 @@ fn progress_ticks<'a>(
 /// returns the summary (`mavguide batch --json`'s object). `progress`, if given, is told
 /// `start(total)` and then `tick()` after each run (from the worker threads, with the GIL).
 #[pyfunction]
-#[pyo3(signature = (table, origin, world, out, *, protocol, spacing, area, runs, seed, min_distance, threads, progress=None))]
+#[pyo3(signature = (table, origin, world, out, *, protocol, spacing, area, runs, seed, min_distance, threads, progress=None, agent=None, shard=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn batch<'py>(
     py: Python<'py>,
@@ -150,6 +150,8 @@ pub fn batch<'py>(
     min_distance: f64,
     threads: Option<usize>,
     progress: Option<Py<PyAny>>,
+    agent: Option<Bound<'py, PyAny>>,
+    shard: Option<(usize, usize)>,
 ) -> PyResult<Bound<'py, PyAny>> {
     guarded(|| {
         let plan_args = PlanArgs {
@@ -162,38 +164,71 @@ pub fn batch<'py>(
         };
         check_plan_args(&plan_args)?;
         check_threads(threads)?;
+        check_shard(shard)?;
         let mut file = scenario_file(table, &origin)?;
         leave_to_protocol(&mut file);
+        if agent.is_some() {
+            crate::agent::for_agent(&mut file);
+        }
         let template = file.build(&origin).map_err(|e| error(Kind::Scenario, e))?;
         let map = map_of(world.map(|w| w.get()), &template)?;
         let clearance = template.scenario.sim.capture_radius_m;
-        let plan = plan_runs(&template.map, &map, &plan_args, clearance)?;
+        let mut plan = plan_runs(&template.map, &map, &plan_args, clearance)?;
+        if let Some((k, n)) = shard {
+            plan.keep_shard(k, n);
+        }
         let tick = progress_ticks(py, &progress, plan.runs.len())?;
-        let result = py
-            .detach(|| {
-                mavguide_experiments::run_batch(
-                    &map.world,
-                    &template.scenario,
-                    &plan,
-                    threads.unwrap_or(0),
-                    &tick,
-                )
-            })
-            .map_err(|e| error(Kind::Input, e))?;
+        let flier = match &agent {
+            None => Flier::Mode,
+            Some(a) => Flier::Agent(a.clone()),
+        };
+        let result = fly_batch(
+            py,
+            &map,
+            &template.scenario,
+            &plan,
+            &flier,
+            threads,
+            &tick,
+            &origin,
+        )
+        .map_err(|e| e.labelled(None))?;
         let rows = [BatchRows {
             labels: Vec::new(),
             batch: &result,
-            scenario: Some(&template.resolved),
+            scenario: agent.is_none().then_some(&template.resolved),
         }];
         mavguide_io::write_runs_csv(&out, &rows).map_err(|e| error(Kind::Output, e))?;
         pythonize::pythonize(py, &BatchReport::new(&result)).map_err(|e| error(Kind::Internal, e))
     })
 }
 
-/// The guidance modes named (every mode when none is), in the order given, each once.
-fn parse_modes(names: Option<Vec<String>>) -> PyResult<Vec<GuidanceMode>> {
-    let Some(names) = names else {
-        return Ok(GuidanceMode::ALL.to_vec());
+/// Who flies a batch: the scenario's guidance mode, or a Python guidance.
+enum Flier<'py> {
+    Mode,
+    Agent(Bound<'py, PyAny>),
+}
+
+/// One entry of a comparison: a built-in mode, or a named Python guidance.
+enum Entry<'py> {
+    Mode(GuidanceMode),
+    Agent(String, Bound<'py, PyAny>),
+}
+
+impl Entry<'_> {
+    fn name(&self) -> &str {
+        match self {
+            Entry::Mode(m) => m.name(),
+            Entry::Agent(name, _) => name,
+        }
+    }
+}
+
+/// The comparison's entries (every built-in mode when none is given), in the order given, each
+/// once: a mode's name, or a (name, guidance) pair for a Python guidance.
+fn parse_entries<'py>(given: Option<Vec<Bound<'py, PyAny>>>) -> PyResult<Vec<Entry<'py>>> {
+    let Some(given) = given else {
+        return Ok(GuidanceMode::ALL.into_iter().map(Entry::Mode).collect());
     };
     let known = || {
         GuidanceMode::ALL
@@ -202,32 +237,120 @@ fn parse_modes(names: Option<Vec<String>>) -> PyResult<Vec<GuidanceMode>> {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let mut modes = Vec::new();
-    for name in &names {
-        let mode = GuidanceMode::from_name(name).ok_or_else(|| {
-            error(
-                Kind::Input,
-                format!(
-                    "guidance: unknown guidance mode `{name}` (known: {})",
-                    known()
-                ),
-            )
-        })?;
-        if modes.contains(&mode) {
+    let mut entries: Vec<Entry> = Vec::new();
+    for item in given {
+        let entry = if let Ok(name) = item.extract::<String>() {
+            let mode = GuidanceMode::from_name(&name).ok_or_else(|| {
+                error(
+                    Kind::Input,
+                    format!(
+                        "guidance: unknown guidance mode `{name}` (known: {})",
+                        known()
+                    ),
+                )
+            })?;
+            Entry::Mode(mode)
+        } else {
+            let (name, agent): (String, Bound<'py, PyAny>) = item.extract().map_err(|_| {
+                error(
+                    Kind::Input,
+                    "guidance: expected a mode's name or a (name, guidance) pair",
+                )
+            })?;
+            if GuidanceMode::from_name(&name).is_some() || name.is_empty() {
+                return Err(error(
+                    Kind::Input,
+                    format!(
+                        "guidance: `{name}` cannot name a Python guidance: give a name that is not empty nor a built-in mode's ({})",
+                        known()
+                    ),
+                ));
+            }
+            Entry::Agent(name, agent)
+        };
+        if entries.iter().any(|e| e.name() == entry.name()) {
             return Err(error(
                 Kind::Input,
-                format!("guidance: `{name}` is named twice"),
+                format!("guidance: `{}` is named twice", entry.name()),
             ));
         }
-        modes.push(mode);
+        entries.push(entry);
     }
-    if modes.is_empty() {
+    if entries.is_empty() {
         return Err(error(
             Kind::Input,
             format!("guidance: no guidance mode given (known: {})", known()),
         ));
     }
-    Ok(modes)
+    Ok(entries)
+}
+
+/// Why a batch stopped: the agent's own exception, or mavguide's message.
+enum Stop {
+    Raised(PyErr),
+    Message(String),
+}
+
+impl Stop {
+    /// The exception, mavguide's message prefixed by `label` (the map) if given.
+    fn labelled(self, label: Option<&std::path::Path>) -> PyErr {
+        match (self, label) {
+            (Stop::Raised(e), _) => e,
+            (Stop::Message(m), Some(l)) => error(Kind::Input, format!("{}: {m}", l.display())),
+            (Stop::Message(m), None) => error(Kind::Input, m),
+        }
+    }
+}
+
+/// Flies `plan` over `map` with `scenario` as template, by `flier`: a built-in mode in
+/// parallel without the GIL, a Python guidance one run after another with it.
+#[allow(clippy::too_many_arguments)]
+fn fly_batch(
+    py: Python<'_>,
+    map: &mavguide_maps::LoadedMap,
+    scenario: &mavguide_scenario::Scenario,
+    plan: &mavguide_experiments::Plan,
+    flier: &Flier<'_>,
+    threads: Option<usize>,
+    tick: &(dyn Fn() + Sync),
+    origin: &str,
+) -> Result<mavguide_experiments::BatchResult, Stop> {
+    match flier {
+        Flier::Mode => py
+            .detach(|| {
+                mavguide_experiments::run_batch(
+                    &map.world,
+                    scenario,
+                    plan,
+                    threads.unwrap_or(0),
+                    tick,
+                )
+            })
+            .map_err(|e| Stop::Message(e.to_string())),
+        Flier::Agent(agent) => {
+            let prepared = scenario
+                .prepare_agent()
+                .map_err(|e| Stop::Raised(error(Kind::Scenario, format!("{origin}: {e}"))))?;
+            let mut agent =
+                crate::agent::agent_for(agent, &prepared, origin).map_err(Stop::Raised)?;
+            mavguide_experiments::run_batch_agent(&map.world, &prepared, plan, &mut agent, tick)
+                .map_err(|e| match agent.take_failure() {
+                    Some(raised) if e.0 == crate::agent::AGENT_FAILED => Stop::Raised(raised),
+                    _ => Stop::Message(e.to_string()),
+                })
+        }
+    }
+}
+
+/// A shard `(k, n)` as `batch --shard K/N` takes it: 1 <= k <= n.
+fn check_shard(shard: Option<(usize, usize)>) -> PyResult<()> {
+    match shard {
+        Some((k, n)) if !(1..=n).contains(&k) => Err(error(
+            Kind::Input,
+            format!("shard: expected K/N with 1 <= K <= N, got {k}/{n}"),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// Flies the same runs of each map with each of `guidance`'s modes (every mode if `None`),
@@ -243,7 +366,7 @@ pub fn compare<'py>(
     origin: String,
     maps: Vec<(PathBuf, Option<Bound<'py, World>>)>,
     out: PathBuf,
-    guidance: Option<Vec<String>>,
+    guidance: Option<Vec<Bound<'py, PyAny>>>,
     protocol: String,
     spacing: f64,
     area: Option<(f64, f64, f64, f64)>,
@@ -264,7 +387,7 @@ pub fn compare<'py>(
         };
         check_plan_args(&plan_args)?;
         check_threads(threads)?;
-        let modes = parse_modes(guidance)?;
+        let entries = parse_entries(guidance)?;
         if maps.is_empty() {
             return Err(error(Kind::Input, "map: no map given"));
         }
@@ -273,48 +396,61 @@ pub fn compare<'py>(
         let mut templates = Vec::new();
         for (path, _) in &maps {
             let mut per_mode = Vec::new();
-            for &mode in &modes {
+            for entry in &entries {
                 let mut file = scenario_file(table, &origin)?;
                 file.map = Some(path.clone());
-                file.guidance.mode = Some(mode);
+                let flier = match entry {
+                    Entry::Mode(mode) => {
+                        file.guidance.mode = Some(*mode);
+                        Flier::Mode
+                    }
+                    Entry::Agent(_, agent) => {
+                        crate::agent::for_agent(&mut file);
+                        Flier::Agent(agent.clone())
+                    }
+                };
                 leave_to_protocol(&mut file);
-                let label = format!("{origin} with guidance {}", mode.name());
+                let label = format!("{origin} with guidance {}", entry.name());
                 let built = file.build(&label).map_err(|e| error(Kind::Scenario, e))?;
-                per_mode.push((mode, built));
+                per_mode.push((flier, entry.name().to_owned(), built));
             }
             templates.push(per_mode);
         }
         let mut flown = Vec::new();
         for ((path, world), per_mode) in maps.iter().zip(templates) {
-            let map = map_of(world.as_ref().map(|w| w.get()), &per_mode[0].1)?;
-            let clearance = per_mode[0].1.scenario.sim.capture_radius_m;
+            let map = map_of(world.as_ref().map(|w| w.get()), &per_mode[0].2)?;
+            let clearance = per_mode[0].2.scenario.sim.capture_radius_m;
             let plan = plan_runs(path, &map, &plan_args, clearance)?;
             let tick = progress_ticks(py, &progress, plan.runs.len() * per_mode.len())?;
             let mut batches = Vec::new();
-            for (mode, built) in per_mode {
-                let batch = py
-                    .detach(|| {
-                        mavguide_experiments::run_batch(
-                            &map.world,
-                            &built.scenario,
-                            &plan,
-                            threads.unwrap_or(0),
-                            &tick,
-                        )
-                    })
-                    .map_err(|e| error(Kind::Input, format!("{}: {e}", path.display())))?;
-                batches.push((mode, batch, built));
+            for (flier, name, built) in per_mode {
+                let label = format!("{origin} with guidance {name}");
+                let batch = fly_batch(
+                    py,
+                    &map,
+                    &built.scenario,
+                    &plan,
+                    &flier,
+                    threads,
+                    &tick,
+                    &label,
+                )
+                .map_err(|e| e.labelled(Some(path)))?;
+                let recorded = matches!(flier, Flier::Mode);
+                batches.push((name, batch, built, recorded));
             }
             flown.push((path.display().to_string(), plan.runs.len(), batches));
         }
         let rows: Vec<BatchRows> = flown
             .iter()
             .flat_map(|(name, _, batches)| {
-                batches.iter().map(move |(mode, batch, built)| BatchRows {
-                    labels: vec![("map", name.as_str()), ("guidance", mode.name())],
-                    batch,
-                    scenario: Some(&built.resolved),
-                })
+                batches
+                    .iter()
+                    .map(move |(mode, batch, built, recorded)| BatchRows {
+                        labels: vec![("map", name.as_str()), ("guidance", mode.as_str())],
+                        batch,
+                        scenario: recorded.then_some(&built.resolved),
+                    })
             })
             .collect();
         mavguide_io::write_runs_csv(&out, &rows).map_err(|e| error(Kind::Output, e))?;
@@ -326,8 +462,8 @@ pub fn compare<'py>(
                     planned: *planned,
                     guidance: batches
                         .iter()
-                        .map(|(mode, batch, _)| CompareEntry {
-                            mode: mode.name(),
+                        .map(|(mode, batch, _, _)| CompareEntry {
+                            mode: mode.clone(),
                             report: BatchReport::new(batch),
                         })
                         .collect(),

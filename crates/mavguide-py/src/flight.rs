@@ -36,29 +36,47 @@ pub(crate) fn map_of(world: Option<&World>, built: &ScenarioBuild) -> PyResult<A
     }
 }
 
-/// Flies the scenario `table` (over `world`, or over its `map` file), every step recorded.
+/// Flies the scenario `table` (over `world`, or over its `map` file), every step recorded;
+/// with `agent` (a Python guidance, docs/python.md) flying in the place of the scenario's mode.
 #[pyfunction]
-#[pyo3(signature = (table, origin, world=None))]
+#[pyo3(signature = (table, origin, world=None, agent=None))]
 pub fn fly(
     py: Python<'_>,
     table: &Bound<'_, PyAny>,
     origin: String,
     world: Option<&Bound<'_, World>>,
+    agent: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Flight> {
     guarded(|| {
-        let file = scenario_file(table, &origin)?;
+        let mut file = scenario_file(table, &origin)?;
+        if agent.is_some() {
+            crate::agent::for_agent(&mut file);
+        }
         let mut built = file.build(&origin).map_err(|e| error(Kind::Scenario, e))?;
         let world = world.map(|w| w.get());
         let map = map_of(world, &built)?;
         built.scenario.sim.record_trajectory = true;
-        let result = py
-            .detach(|| mavguide_scenario::fly(&map.world, &built.scenario))
-            .map_err(|e| error(Kind::Scenario, format!("{origin}: {e}")))?;
+        let flown = match agent {
+            None => py.detach(|| mavguide_scenario::fly(&map.world, &built.scenario)),
+            Some(agent) => {
+                let prepared = built
+                    .scenario
+                    .prepare_agent()
+                    .map_err(|e| error(Kind::Scenario, format!("{origin}: {e}")))?;
+                let mut agent = crate::agent::agent_for(agent, &prepared, &origin)?;
+                agent.start()?;
+                let flown = prepared.fly_with(&map.world, &mut agent);
+                agent.finish()?;
+                flown
+            }
+        };
+        let result = flown.map_err(|e| error(Kind::Scenario, format!("{origin}: {e}")))?;
         Ok(Flight {
             result,
             built,
             map,
             origin,
+            by_agent: agent.is_some(),
         })
     })
 }
@@ -70,6 +88,16 @@ pub struct Flight {
     built: ScenarioBuild,
     map: Arc<LoadedMap>,
     origin: String,
+    /// Flown by a Python guidance: its records carry no scenario (`mavguide report` could not
+    /// re-fly it).
+    by_agent: bool,
+}
+
+impl Flight {
+    /// The scenario the records carry: none for an agent's flight.
+    fn recorded(&self) -> Option<&mavguide_io::ScenarioFile> {
+        (!self.by_agent).then_some(&self.built.resolved)
+    }
 }
 
 #[pymethods]
@@ -77,7 +105,7 @@ impl Flight {
     /// The run JSON (`mavguide run --json`'s object) as Python values.
     fn report<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guarded(|| {
-            let report = RunReport::new(&self.result, Some(&self.built.resolved));
+            let report = RunReport::new(&self.result, self.recorded());
             pythonize::pythonize(py, &report).map_err(|e| error(Kind::Internal, e))
         })
     }
@@ -85,7 +113,7 @@ impl Flight {
     /// Writes the trajectory CSV (`mavguide run --trajectory`) to `path`.
     fn write_trajectory_csv(&self, path: PathBuf) -> PyResult<()> {
         guarded(|| {
-            mavguide_io::write_trajectory_csv(&path, &self.result, Some(&self.built.resolved))
+            mavguide_io::write_trajectory_csv(&path, &self.result, self.recorded())
                 .map_err(|e| error(Kind::Output, e))
         })
     }
@@ -140,6 +168,12 @@ impl Flight {
             map: Arc::clone(&self.map),
             source: self.built.map.clone(),
         }
+    }
+
+    /// True for a flight flown by a Python guidance.
+    #[getter]
+    fn by_agent(&self) -> bool {
+        self.by_agent
     }
 }
 

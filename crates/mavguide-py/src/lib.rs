@@ -7,6 +7,7 @@
 //! tables, turns the CSV records into numpy arrays and DataFrames, and writes the bytes this
 //! module returns; this crate touches no file except through `mavguide-io` and `mavguide-maps`.
 
+mod agent;
 mod batch;
 mod errors;
 mod flight;
@@ -20,6 +21,7 @@ fn _mavguide(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<map::World>()?;
     m.add_class::<flight::Flight>()?;
     m.add_class::<gym::FlightEnvs>()?;
+    m.add_class::<agent::Observation>()?;
     m.add_function(wrap_pyfunction!(flight::read_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(flight::fly, m)?)?;
     m.add_function(wrap_pyfunction!(batch::batch, m)?)?;

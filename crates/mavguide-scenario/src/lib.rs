@@ -302,6 +302,22 @@ impl Scenario {
         })
     }
 
+    /// Checks what an agent flying in the guidance's place needs (vehicle, faults; not the
+    /// guidance mode, which is not flown, nor its sensor pairing: the agent reads the
+    /// scenario's sensor, whichever it is) and works out how the aircraft turns.
+    pub fn prepare_agent(&self) -> Result<Prepared<'_>, ScenarioError> {
+        self.vehicle.check()?;
+        self.faults
+            .check(self.sim.dt_s, self.vehicle.airspeed_mps())
+            .map_err(|e| problem(e.field, e.problem))?;
+        Ok(Prepared {
+            scenario: self,
+            memory: EnhancedMemory::default(),
+            turn: Some(self.vehicle.turn_capability()?),
+            judge_turn: std::sync::OnceLock::new(),
+        })
+    }
+
     /// What the simulator needs of the scenario besides the map, the start and the vehicle (for
     /// an agent that steps a [`mavguide_sim::Flight`] itself; its faults draw from stream 0).
     pub fn flight_setup(&self) -> FlightSetup {
@@ -365,11 +381,47 @@ impl Prepared<'_> {
         record_trajectory: bool,
         index: u64,
     ) -> Result<FlightResult, ScenarioError> {
+        let setup = self.run_setup(target, record_trajectory, index);
+        self.fly_setup(world, start, &setup)
+    }
+
+    /// [`Self::fly_run`] with `guidance` (an agent: a script, a Python callable) flying in the
+    /// place of the scenario's own, judged the same way.
+    pub fn fly_run_with(
+        &self,
+        world: &World,
+        start: Pose,
+        target: Vec2,
+        record_trajectory: bool,
+        index: u64,
+        guidance: &mut dyn Guidance,
+    ) -> Result<FlightResult, ScenarioError> {
+        let setup = self.run_setup(target, record_trajectory, index);
+        mavguide_sim::validate(world, &start, &setup)?;
+        let mut vehicle = self.scenario.vehicle.build(start)?;
+        Ok(mavguide_sim::fly(world, &setup, vehicle.as_mut(), guidance))
+    }
+
+    /// [`Self::fly`] with `guidance` in the place of the scenario's own.
+    pub fn fly_with(
+        &self,
+        world: &World,
+        guidance: &mut dyn Guidance,
+    ) -> Result<FlightResult, ScenarioError> {
+        let s = self.scenario;
+        let setup = s.flight_setup();
+        mavguide_sim::validate(world, &s.start, &setup)?;
+        let mut vehicle = s.vehicle.build(s.start)?;
+        Ok(mavguide_sim::fly(world, &setup, vehicle.as_mut(), guidance))
+    }
+
+    /// The setup of run `index` of a batch: to `target`, its faults drawing from stream `index`.
+    fn run_setup(&self, target: Vec2, record_trajectory: bool, index: u64) -> FlightSetup {
         let mut setup = self.scenario.flight_setup();
         setup.target = TargetTrack::Fixed(target);
         setup.sim.record_trajectory = record_trajectory;
         setup.faults.stream = index;
-        self.fly_setup(world, start, &setup)
+        setup
     }
 
     fn fly_setup(

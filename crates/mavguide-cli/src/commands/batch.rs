@@ -88,11 +88,7 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
     let clearance = templates[0].scenario.sim.capture_radius_m;
     let (area, mut plan) = plan_runs(&map_path, &map, &a.plan, clearance)?;
     if let Some((k, n)) = a.shard {
-        plan.runs.retain(|r| r.index % n == k - 1);
-        // Skipped starts are reported once, by the first shard.
-        if k != 1 {
-            plan.skipped.clear();
-        }
+        plan.keep_shard(k, n);
     }
     let threads = a.threads.unwrap_or(0);
     let total = (plan.runs.len() * templates.len()) as u64;

@@ -165,7 +165,7 @@ pub(super) fn compare(a: CompareArgs) -> Result<(), Failure> {
                     .flown
                     .iter()
                     .map(|(mode, batch, _)| CompareEntry {
-                        mode: mode.name(),
+                        mode: mode.name().to_owned(),
                         report: BatchReport::new(batch),
                     })
                     .collect(),

@@ -64,7 +64,8 @@ fn summary_json(m: &mavguide_io::Merged) -> Result<String, Failure> {
             for (l, report) in reports {
                 let mode = GuidanceMode::from_name(&l[1])
                     .ok_or_else(|| Failure::Input(format!("unknown guidance mode `{}`", l[1])))?
-                    .name();
+                    .name()
+                    .to_owned();
                 let planned = report.runs;
                 let entry = CompareEntry { mode, report };
                 match maps.iter_mut().find(|c| c.map == l[0]) {
