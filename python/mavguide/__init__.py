@@ -41,6 +41,7 @@ __all__ = [
     "Agent",
     "batch",
     "compare",
+    "sweep",
     "plot",
     "report",
     "MavguideError",
@@ -731,6 +732,8 @@ def _window(area: Optional[Sequence[float]]) -> Optional[Window]:
 def _expand(key: str, value: Union[str, Table]) -> Dict[str, Any]:
     return {_SHORTHAND[key]: value} if isinstance(value, str) else dict(value)
 
+
+from .sweep import sweep  # noqa: E402  (it uses batch, defined above)
 
 # ---------------------------------------------------------------------------------------------
 # Gymnasium (docs/python.md "Gymnasium"): `mavguide/UrbanFlight-v0`, registered when gymnasium
