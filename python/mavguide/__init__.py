@@ -378,17 +378,13 @@ class Run:
         ``scenario`` are strings (empty where the CSV's cell is); ``obstacle`` and
         ``heading_cmd_deg`` are NaN where the CSV's cell is empty."""
         if self._trajectory is None:
-            with tempfile.TemporaryDirectory(prefix="mavguide-") as d:
-                path = os.path.join(d, "trajectory.csv")
-                self._flight.write_trajectory_csv(path)
-                cells = _read_csv_text(path)
-            out: Dict[str, np.ndarray] = {}
-            for name in cells.columns:
-                if name in _TRAJECTORY_TEXT:
-                    out[name] = cells[name].to_numpy(dtype=str)
-                else:
-                    out[name] = _floats(cells[name])
-            self._trajectory = out
+            # Read in Rust from the CSV's text: the number columns' buffers are handed to
+            # numpy as they are, without a copy.
+            columns = self._flight.trajectory_columns(list(_TRAJECTORY_TEXT))
+            self._trajectory = {
+                name: col if isinstance(col, np.ndarray) else np.array(col, dtype=str)
+                for name, col in columns.items()
+            }
         return self._trajectory
 
     def plot(self, path: PathLike, **options: Any) -> None:

@@ -63,8 +63,27 @@ pub fn write_trajectory_csv(
         source: e,
     };
     let file = std::fs::File::create(path).map_err(io)?;
-    let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
-    let csv_err = |e: csv::Error| io(e.into());
+    write_trajectory(std::io::BufWriter::new(file), result, scenario).map_err(io)
+}
+
+/// The trajectory CSV [`write_trajectory_csv`] writes, as bytes in memory.
+pub fn trajectory_csv_bytes(
+    result: &FlightResult,
+    scenario: Option<&crate::ScenarioFile>,
+) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    write_trajectory(&mut bytes, result, scenario).expect("writing to memory cannot fail");
+    bytes
+}
+
+/// Writes the trajectory CSV to `out`.
+fn write_trajectory(
+    out: impl std::io::Write,
+    result: &FlightResult,
+    scenario: Option<&crate::ScenarioFile>,
+) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    let csv_err = |e: csv::Error| std::io::Error::from(e);
     let aircraft = has_aircraft_columns(&result.trajectory);
     let mut header: Vec<&str> = BASE_COLUMNS.split(',').collect();
     if aircraft {
@@ -147,7 +166,7 @@ pub fn write_trajectory_csv(
         }
         w.write_record(&row).map_err(csv_err)?;
     }
-    w.flush().map_err(io)
+    w.flush()
 }
 
 /// A flight read back from a trajectory CSV.
