@@ -20,9 +20,10 @@ pub use mavguide_core::{RaySensorSpec, ScanGeometry};
 pub use scan::{brute_force_scan, ScanSensor};
 
 use mavguide_core::{
-    closest_on_ray, Detection, Heading, Observation, ObstacleId, Scan, Sensing, SensorKind, Vec2,
+    closest_on_ray, Detection, Heading, Observation, Obstacle, ObstacleId, Scan, Sensing,
+    SensorKind, Vec2,
 };
-use mavguide_world::World;
+use mavguide_world::{NearbyWalls, World};
 
 /// The scan a flight carries unless told otherwise: a small forward-looking scanning lidar
 /// (the class of LightWare's SF45/B, 59 g: 50 m range, 5,000 returns a second over up to
@@ -94,9 +95,36 @@ impl<'w> RangeSensors<'w> {
     /// wall [`closest_on_ray`] picks (the least distance, ties to the lowest id), with the
     /// fewest ray tests.
     pub fn observe(&self, position: Vec2, heading: Heading, target: Vec2) -> Observation {
+        let candidates = self.world.candidates_within(position, self.spec.range_m);
+        self.observe_among(candidates, position, heading, target)
+    }
+
+    /// [`Self::observe`] (the same observation) with the walls near the aircraft kept in
+    /// `nearby` between steps, so that the index is walked only every few steps.
+    pub fn observe_near(
+        &self,
+        nearby: &mut NearbyWalls,
+        position: Vec2,
+        heading: Heading,
+        target: Vec2,
+    ) -> Observation {
+        let candidates = self
+            .world
+            .candidates_near(nearby, position, self.spec.range_m);
+        self.observe_among(candidates, position, heading, target)
+    }
+
+    /// The observation, `candidates` being the walls whose box meets the range's square.
+    fn observe_among(
+        &self,
+        candidates: impl Iterator<Item = (ObstacleId, Obstacle)>,
+        position: Vec2,
+        heading: Heading,
+        target: Vec2,
+    ) -> Observation {
         let los_bearing = Heading::bearing(position, target);
         let mut near = [(0.0, 0u32); NEAR_MAX];
-        let Some(n) = self.in_range(position, &mut near) else {
+        let Some(n) = self.in_range(candidates, position, &mut near) else {
             return Observation {
                 line_of_sight: self.closest_along(position, los_bearing),
                 direct_path: self.closest_along(position, heading),
@@ -112,10 +140,15 @@ impl<'w> RangeSensors<'w> {
 
     /// The walls the sensor model puts within range of `position`, as (distance, id), written
     /// to `near`; their number, or `None` when there are more than `near` holds.
-    fn in_range(&self, position: Vec2, near: &mut [(f64, u32); NEAR_MAX]) -> Option<usize> {
+    fn in_range(
+        &self,
+        candidates: impl Iterator<Item = (ObstacleId, Obstacle)>,
+        position: Vec2,
+        near: &mut [(f64, u32); NEAR_MAX],
+    ) -> Option<usize> {
         let RaySensorSpec { range_m, model } = self.spec;
         let mut n = 0;
-        for (id, obstacle) in self.world.candidates_within(position, range_m) {
+        for (id, obstacle) in candidates {
             let d = model.distance(&obstacle, position);
             // NaN distances are never detected, as in `closest_on_ray`.
             if d.partial_cmp(&range_m) != Some(core::cmp::Ordering::Less) {
@@ -169,8 +202,8 @@ const NEAR_MAX: usize = 32;
 /// A flight's sensor, ready to be asked every step.
 #[derive(Clone, Debug)]
 pub enum Sensors<'w> {
-    /// The thesis's two rays.
-    Rays(RangeSensors<'w>),
+    /// The thesis's two rays, with the walls around the aircraft kept between steps.
+    Rays(RangeSensors<'w>, Box<NearbyWalls>),
     /// A scan, with the buffer its returns are written to.
     Scan(ScanSensor<'w>, Vec<f64>),
 }
@@ -180,7 +213,10 @@ impl<'w> Sensors<'w> {
     /// ([`ScanGeometry::is_valid`]); an invalid one is clamped to one ray.
     pub fn new(world: &'w World, config: &SensorConfig) -> Self {
         match config {
-            SensorConfig::Rays(spec) => Sensors::Rays(RangeSensors::new(world, *spec)),
+            SensorConfig::Rays(spec) => Sensors::Rays(
+                RangeSensors::new(world, *spec),
+                Box::new(NearbyWalls::for_flight()),
+            ),
             SensorConfig::Scan(geometry) => {
                 let sensor = ScanSensor::new(world, *geometry);
                 let rays = sensor.geometry().rays as usize;
@@ -192,7 +228,9 @@ impl<'w> Sensors<'w> {
     /// One step's sensing from `position` with `heading`, the target being at `target`.
     pub fn sense(&mut self, position: Vec2, heading: Heading, target: Vec2) -> Sensing<'_> {
         match self {
-            Sensors::Rays(r) => Sensing::Rays(r.observe(position, heading, target)),
+            Sensors::Rays(r, nearby) => {
+                Sensing::Rays(r.observe_near(nearby, position, heading, target))
+            }
             Sensors::Scan(s, buf) => {
                 s.scan_into(position, heading, buf);
                 Sensing::Scan(Scan {

@@ -143,6 +143,41 @@ fn both_rays_match_a_scan_of_every_obstacle() {
     );
 }
 
+/// A flight's sensing, which keeps the walls around the aircraft between steps
+/// (`observe_near`), sees what asking the index afresh every step sees, along paths that
+/// wander through crowded and sparse streets, jump, and turn on the spot.
+#[test]
+fn sensing_through_kept_walls_is_sensing_afresh() {
+    let mut rng = Lcg(11);
+    for split in [10.0, 0.5] {
+        let world = city_split(split);
+        for model in [SensorModel::Thesis, SensorModel::Exact] {
+            let spec = RaySensorSpec {
+                range_m: 20.0,
+                model,
+            };
+            let sensors = RangeSensors::new(&world, spec);
+            let mut nearby = mavguide_world::NearbyWalls::for_flight();
+            let mut p = Vec2::new(380.0, 380.0);
+            let mut h = Heading::NORTH;
+            for k in 0..20_000 {
+                h = Heading::from_radians(h.radians() + (rng.next() - 0.5) * 0.2);
+                p = if k % 5000 == 4999 {
+                    Vec2::new(rng.next() * 760.0, rng.next() * 760.0)
+                } else {
+                    p.offset(h, 0.1 + rng.next() * 0.4)
+                };
+                let t = Vec2::new(rng.next() * 760.0, rng.next() * 760.0);
+                assert_eq!(
+                    sensors.observe_near(&mut nearby, p, h, t),
+                    sensors.observe(p, h, t),
+                    "step {k} at {p:?}"
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn indexed_scan_matches_every_ray_against_every_wall() {
     let world = city();

@@ -30,7 +30,7 @@ use mavguide_core::{
 use mavguide_faults::{FaultContext, FaultSpec, FlightFaults};
 use mavguide_sensors::{SensorConfig, Sensors};
 use mavguide_vehicle::{AirMotion, Pose, Telemetry, Vehicle};
-use mavguide_world::World;
+use mavguide_world::{NearbyWalls, World};
 use serde::ser::{SerializeStruct, Serializer};
 use serde::Serialize;
 
@@ -792,6 +792,8 @@ struct Measures {
     min_target: f64,
     collision: Option<Collision>,
     outcome: Outcome,
+    /// The walls around the aircraft, kept between steps for the checks above.
+    nearby: Box<NearbyWalls>,
 }
 
 impl Measures {
@@ -802,6 +804,7 @@ impl Measures {
             min_target: start.distance(target),
             collision: None,
             outcome: Outcome::Timeout,
+            nearby: Box::new(NearbyWalls::for_flight()),
         }
     }
 
@@ -813,14 +816,16 @@ impl Measures {
         // Closest approach so far: only walls nearer than it can lower it, so a bounded query
         // (no allocation) suffices once it is small; far from everything, the nearest wall.
         let nearer = if self.min_clearance <= CLEARANCE_QUERY_MAX_M {
-            world.closest_wall_to_segment(p1, p1, self.min_clearance)
+            world.closest_wall_to_segment_near(&mut self.nearby, p1, p1, self.min_clearance)
         } else {
             world.nearest_wall(p1)
         };
         if let Some((_, d)) = nearer {
             self.min_clearance = self.min_clearance.min(d);
         }
-        if let Some((id, d)) = world.closest_wall_to_segment(p0, p1, cfg.collision_radius_m) {
+        if let Some((id, d)) =
+            world.closest_wall_to_segment_near(&mut self.nearby, p0, p1, cfg.collision_radius_m)
+        {
             self.min_clearance = self.min_clearance.min(d);
             if d <= cfg.collision_radius_m {
                 self.collision = Some(Collision {

@@ -48,9 +48,13 @@ impl WallIndex {
         radius: f64,
     ) -> Candidates<'a> {
         let valid = !(radius.is_nan() || radius < 0.0 || !center.is_finite());
-        let half = Vec2::new(radius, radius);
-        let b = Aabb::from_corners(center - half, center + half);
-        self.grid.query(obstacles, b, valid)
+        self.grid
+            .query(obstacles, Aabb::around(center, radius), valid)
+    }
+
+    /// Ids of the obstacles whose bounding box meets `b`, each once, in the grid's order.
+    pub(crate) fn in_box<'a>(&'a self, obstacles: &'a [Obstacle], b: Aabb) -> Candidates<'a> {
+        self.grid.query(obstacles, b, true)
     }
 
     /// The nearest obstacle to `p` by exact distance (core's `point_segment_distance`), lowest
@@ -89,20 +93,36 @@ impl WallIndex {
         if max_dist.is_nan() || max_dist < 0.0 || !p0.is_finite() || !p1.is_finite() {
             return None;
         }
-        let lo = Vec2::new(p0.east.min(p1.east), p0.north.min(p1.north));
-        let hi = Vec2::new(p0.east.max(p1.east), p0.north.max(p1.north));
-        let r = Vec2::new(max_dist, max_dist);
-        let env = Aabb::from_corners(lo - r, hi + r);
-        let mut best: Option<(u32, f64)> = None;
-        for id in self.grid.query(obstacles, env, true) {
-            let o = &obstacles[id as usize];
-            let d = segment_segment_distance(p0, p1, o.a, o.b);
-            if d <= max_dist && best.is_none_or(|(bid, bd)| d < bd || (d == bd && id < bid)) {
-                best = Some((id, d));
-            }
-        }
-        best.map(|(id, d)| (ObstacleId(id), d))
+        let env = Aabb::around_segment(p0, p1, max_dist);
+        closest_among(
+            obstacles,
+            self.grid.query(obstacles, env, true),
+            p0,
+            p1,
+            max_dist,
+        )
     }
+}
+
+/// Among the obstacles `ids`, the one with the least exact distance to the segment `p0`-`p1`
+/// within `max_dist`, lowest id on ties (so the order of `ids` does not matter).
+#[inline]
+pub(crate) fn closest_among(
+    obstacles: &[Obstacle],
+    ids: impl Iterator<Item = u32>,
+    p0: Vec2,
+    p1: Vec2,
+    max_dist: f64,
+) -> Option<(ObstacleId, f64)> {
+    let mut best: Option<(u32, f64)> = None;
+    for id in ids {
+        let o = &obstacles[id as usize];
+        let d = segment_segment_distance(p0, p1, o.a, o.b);
+        if d <= max_dist && best.is_none_or(|(bid, bd)| d < bd || (d == bd && id < bid)) {
+            best = Some((id, d));
+        }
+    }
+    best.map(|(id, d)| (ObstacleId(id), d))
 }
 
 /// A closed axis-aligned box, as rstar's `AABB::from_corners` makes it and its
@@ -114,7 +134,7 @@ pub(crate) struct Aabb {
 }
 
 impl Aabb {
-    fn from_corners(p: Vec2, q: Vec2) -> Self {
+    pub(crate) fn from_corners(p: Vec2, q: Vec2) -> Self {
         let lower = |a: f64, b: f64| if a < b { a } else { b };
         let upper = |a: f64, b: f64| if a > b { a } else { b };
         Aabb {
@@ -123,11 +143,39 @@ impl Aabb {
         }
     }
 
-    fn of(o: &Obstacle) -> Self {
+    pub(crate) fn of(o: &Obstacle) -> Self {
         Aabb::from_corners(o.a, o.b)
     }
 
-    fn intersects(&self, other: &Aabb) -> bool {
+    /// The square of half-side `radius` about `center`.
+    pub(crate) fn around(center: Vec2, radius: f64) -> Self {
+        let half = Vec2::new(radius, radius);
+        Aabb::from_corners(center - half, center + half)
+    }
+
+    /// The box of the segment `p0`-`p1` grown by `r` on every side.
+    pub(crate) fn around_segment(p0: Vec2, p1: Vec2, r: f64) -> Self {
+        let lo = Vec2::new(p0.east.min(p1.east), p0.north.min(p1.north));
+        let hi = Vec2::new(p0.east.max(p1.east), p0.north.max(p1.north));
+        let r = Vec2::new(r, r);
+        Aabb::from_corners(lo - r, hi + r)
+    }
+
+    /// This box grown by `m` on every side.
+    pub(crate) fn grown(&self, m: f64) -> Self {
+        let m = Vec2::new(m, m);
+        Aabb::from_corners(self.lo - m, self.hi + m)
+    }
+
+    /// True when `other` lies within this box (closed).
+    pub(crate) fn contains(&self, other: &Aabb) -> bool {
+        self.lo.east <= other.lo.east
+            && self.lo.north <= other.lo.north
+            && other.hi.east <= self.hi.east
+            && other.hi.north <= self.hi.north
+    }
+
+    pub(crate) fn intersects(&self, other: &Aabb) -> bool {
         self.lo.east <= other.hi.east
             && self.lo.north <= other.hi.north
             && self.hi.east >= other.lo.east
