@@ -33,18 +33,20 @@ pub enum Command {
     Report(ReportArgs),
     /// Convert maps from other formats.
     Import(ImportArgs),
-    /// Join the runs CSVs of a batch's shards (`batch --shard K/N`) into the unsharded batch's.
+    /// Join the runs files of a batch's shards (`batch --shard K/N`) into the unsharded batch's.
     Merge(MergeArgs),
 }
 
 /// `mavguide merge`.
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// The shards' runs CSVs (`batch --shard K/N --out SHARD.csv`), in any order.
-    #[arg(required = true, value_name = "SHARD.csv")]
+    /// The shards' runs files (`batch --shard K/N --out SHARD.csv`, or `SHARD.parquet`: told by
+    /// their content), in any order, in either format.
+    #[arg(required = true, value_name = "SHARD.csv|SHARD.parquet")]
     pub shards: Vec<PathBuf>,
-    /// The merged runs CSV: byte for byte the file the unsharded batch writes.
-    #[arg(long, value_name = "ALL.csv")]
+    /// The merged runs file: byte for byte the file the unsharded batch writes; Parquet for a
+    /// name ending `.parquet`, CSV for any other.
+    #[arg(long, value_name = "ALL.csv|ALL.parquet")]
     pub out: Option<PathBuf>,
     /// Print the merged batch's summary as `batch --json` does (a sweep's per value, a
     /// comparison's per map and mode); skipped starts are not in runs CSVs and are not counted.
@@ -461,8 +463,9 @@ pub struct BatchArgs {
     /// Print one JSON summary object instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Write one CSV row per run.
-    #[arg(long, value_name = "RUNS.csv")]
+    /// Write one row per run: Parquet (typed columns) for a name ending `.parquet`, CSV for any
+    /// other.
+    #[arg(long, value_name = "RUNS.csv|RUNS.parquet")]
     pub out: Option<PathBuf>,
     /// Draw every trajectory over the map to FILE.svg or FILE.png (Figures 5.1.2, 5.1.4); for a
     /// sweep, the first value's batch.
@@ -514,8 +517,9 @@ pub struct CompareArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Write one CSV row per run and guidance mode (with `map` and `guidance` columns).
-    #[arg(long, value_name = "RUNS.csv")]
+    /// Write one row per run and guidance mode (with `map` and `guidance` columns): Parquet for
+    /// a name ending `.parquet`, CSV for any other.
+    #[arg(long, value_name = "RUNS.csv|RUNS.parquet")]
     pub out: Option<PathBuf>,
     /// Draw the runs over the (first) map to FILE.svg or FILE.png, one panel per mode.
     #[arg(long, value_name = "FILE")]

@@ -75,6 +75,34 @@ pub struct BatchRows<'a> {
     pub scenario: Option<&'a crate::ScenarioFile>,
 }
 
+/// The format of a runs file (`--out`), chosen by its extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunsFormat {
+    /// `.parquet` (any case): typed columns, for big sweeps.
+    Parquet,
+    /// Any other name: the runs CSV.
+    Csv,
+}
+
+impl RunsFormat {
+    /// Parquet for a path ending `.parquet` (`.PARQUET` too), CSV for any other.
+    pub fn of(path: &Path) -> Self {
+        match path.extension() {
+            Some(e) if e.eq_ignore_ascii_case("parquet") => RunsFormat::Parquet,
+            _ => RunsFormat::Csv,
+        }
+    }
+}
+
+/// Writes the runs of `batches` to `path` in the format its extension names
+/// ([`RunsFormat::of`]): the same columns and rows either way.
+pub fn write_runs(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), InputError> {
+    match RunsFormat::of(path) {
+        RunsFormat::Csv => write_runs_csv(path, batches),
+        RunsFormat::Parquet => write_runs_parquet(path, batches),
+    }
+}
+
 /// Writes the runs of `batches` to `path`, one row per run, numbers in Rust's shortest
 /// round-trip form (so the bytes are the same whenever the results are).
 pub fn write_runs_csv(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), InputError> {
@@ -85,29 +113,61 @@ pub fn write_runs_csv(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), Inpu
     let file = std::fs::File::create(path).map_err(io)?;
     let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
     let csv_err = |e: csv::Error| io(e.into());
+    w.write_record(runs_header(batches)).map_err(csv_err)?;
+    for_each_run_row(batches, |row| w.write_record(row).map_err(csv_err))?;
+    w.flush().map_err(io)
+}
+
+/// Writes the runs of `batches` to `path` as Parquet: the runs CSV's columns and cells, typed
+/// (`docs/contract.md`), a row group at a time.
+pub fn write_runs_parquet(path: &Path, batches: &[BatchRows<'_>]) -> Result<(), InputError> {
+    let file = std::fs::File::create(path).map_err(|source| InputError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    let header: Vec<String> = runs_header(batches)
+        .into_iter()
+        .map(str::to_owned)
+        .collect();
+    let mut w = crate::runs_parquet::RunsParquetWriter::new(path, file, &header)?;
+    for_each_run_row(batches, |row| w.push(row))?;
+    w.finish()
+}
+
+/// The runs file's column names: the first batch's labels, [`RUN_COLUMNS`], `scenario`.
+fn runs_header<'a>(batches: &[BatchRows<'a>]) -> Vec<&'a str> {
     let mut header: Vec<&str> = Vec::new();
     if let Some(first) = batches.first() {
         header.extend(first.labels.iter().map(|(name, _)| *name));
     }
-    let label_count = header.len();
     header.extend(RUN_COLUMNS.iter().map(|(name, _)| *name));
     header.push("scenario");
-    w.write_record(&header).map_err(csv_err)?;
+    header
+}
+
+/// Gives `row` every run's cells, in file order: the one definition of the rows both formats
+/// write.
+fn for_each_run_row(
+    batches: &[BatchRows<'_>],
+    mut row: impl FnMut(&[String]) -> Result<(), InputError>,
+) -> Result<(), InputError> {
+    let label_count = batches.first().map_or(0, |b| b.labels.len());
+    let mut cells: Vec<String> = Vec::new();
     for b in batches {
         let scenario = b.scenario.map(|f| f.to_json().to_string());
         for (k, r) in b.batch.runs.iter().enumerate() {
-            let mut row: Vec<String> = Vec::with_capacity(header.len());
-            row.extend(b.labels.iter().map(|(_, v)| (*v).to_owned()));
-            row.resize(label_count, String::new());
-            row.extend(RUN_COLUMNS.iter().map(|(_, cell)| cell(r)));
-            row.push(match (&scenario, k) {
+            cells.clear();
+            cells.extend(b.labels.iter().map(|(_, v)| (*v).to_owned()));
+            cells.resize(label_count, String::new());
+            cells.extend(RUN_COLUMNS.iter().map(|(_, cell)| cell(r)));
+            cells.push(match (&scenario, k) {
                 (Some(text), 0) => text.clone(),
                 _ => String::new(),
             });
-            w.write_record(&row).map_err(csv_err)?;
+            row(&cells)?;
         }
     }
-    w.flush().map_err(io)
+    Ok(())
 }
 
 /// The `batch --json` object.

@@ -1,6 +1,7 @@
-//! mavguide's file formats other than maps: scenario files (TOML), run reports (JSON) and
-//! trajectories (CSV), as docs/contract.md specifies them. Only this crate (and `mavguide-maps` for map
-//! files) serializes; the simulator works on plain Rust types.
+//! mavguide's file formats other than maps: scenario files (TOML), run reports (JSON),
+//! trajectories (CSV) and runs files (CSV or Parquet), as docs/contract.md specifies them. Only
+//! this crate (and `mavguide-maps` for map files) serializes; the simulator works on plain Rust
+//! types.
 #![deny(missing_docs)]
 
 mod batch;
@@ -9,13 +10,14 @@ mod csv;
 mod limits;
 mod merge;
 mod report;
+mod runs_parquet;
 mod scenario;
 mod trajectory;
 
 pub use batch::{
-    is_runs_csv, parse_runs_csv, read_runs_csv, write_runs_csv, BatchReport, BatchRows,
-    CompareEntry, CompareMap, CompareReport, FailureReport, RunRow, SkippedReport, SweepBody,
-    SweepPoint, SweepReport, RUN_COLUMNS,
+    is_runs_csv, parse_runs_csv, read_runs_csv, write_runs, write_runs_csv, write_runs_parquet,
+    BatchReport, BatchRows, CompareEntry, CompareMap, CompareReport, FailureReport, RunRow,
+    RunsFormat, SkippedReport, SweepBody, SweepPoint, SweepReport, RUN_COLUMNS,
 };
 pub use check::{
     to_json_pretty, CheckBounds, CheckFrame, CheckReport, NarrowestPassage, SegmentLengths,
@@ -23,8 +25,9 @@ pub use check::{
 pub use limits::{
     MAX_RUNS_CSV_BYTES, MAX_RUNS_CSV_ROWS, MAX_RUN_JSON_BYTES, MAX_TOML_BYTES, MAX_TRAJECTORY_ROWS,
 };
-pub use merge::{merge_runs_csv, read_runs_csv_bytes, Merged, MAX_SHARDS};
+pub use merge::{merge_runs_csv, read_runs_csv_bytes, read_runs_shard, Merged, MAX_SHARDS};
 pub use report::{read_run_json, RunJsonFile, RunReport};
+pub use runs_parquet::ROW_GROUP_ROWS;
 pub use scenario::{
     read_aircraft_params, GuidanceSpec, ScenarioBuild, ScenarioFile, ScenarioSource, SensorSpec,
     SimSpec, StartSpec, TargetSpec, VehicleSpec,

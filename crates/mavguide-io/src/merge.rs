@@ -1,6 +1,6 @@
-//! `mavguide merge`: the runs CSVs of a batch's shards (`batch --shard K/N`) joined into the
-//! file the unsharded batch writes, byte for byte, and each batch of it read back as runs for
-//! its summary.
+//! `mavguide merge`: the runs files of a batch's shards (`batch --shard K/N`, CSV or Parquet)
+//! joined into the file the unsharded batch writes, byte for byte, and each batch of it read
+//! back as runs for its summary.
 
 use crate::InputError;
 use mavguide_core::{Heading, ObstacleId, Vec2};
@@ -17,11 +17,41 @@ pub fn read_runs_csv_bytes(path: &Path) -> Result<Vec<u8>, InputError> {
     Ok(crate::limits::read_text(path, crate::MAX_RUNS_CSV_BYTES, "runs CSV")?.into_bytes())
 }
 
+/// A shard's runs file as the runs CSV text it holds: a CSV file as it is, a Parquet file (told
+/// by its first bytes, `PAR1`, whatever its name) converted cell for cell. Either is refused
+/// past [`crate::MAX_RUNS_CSV_BYTES`] (the Parquet file, and the text it holds).
+pub fn read_runs_shard(path: &Path) -> Result<Vec<u8>, InputError> {
+    use std::io::Read;
+    let io = |source| InputError::Io {
+        path: path.to_owned(),
+        source,
+    };
+    let mut file = std::fs::File::open(path).map_err(io)?;
+    let mut magic = [0u8; 4];
+    let got = file.read(&mut magic).map_err(io)?;
+    if !crate::runs_parquet::is_parquet(&magic[..got]) {
+        return read_runs_csv_bytes(path);
+    }
+    let size = file.metadata().map_err(io)?.len();
+    if size > crate::MAX_RUNS_CSV_BYTES {
+        return Err(InputError::Parse {
+            path: path.to_owned(),
+            message: format!(
+                "{size} bytes: a runs file may have at most {}",
+                crate::MAX_RUNS_CSV_BYTES
+            ),
+        });
+    }
+    crate::runs_parquet::parquet_to_csv(path, file, crate::MAX_RUNS_CSV_ROWS)
+}
+
 /// The shards joined.
 #[derive(Debug, Clone)]
 pub struct Merged {
-    /// The runs CSV, as the unsharded batch writes it.
-    pub csv: Vec<u8>,
+    /// The runs file's columns.
+    pub header: Vec<String>,
+    /// Its rows, in the unsharded batch's order, as CSV cells.
+    pub rows: Vec<Vec<String>>,
     /// The columns naming each batch among the others, before `index`: `sweep_param,
     /// sweep_value` for a sweep, `map, guidance` for a comparison, none for one batch.
     pub label_columns: Vec<String>,
@@ -143,12 +173,7 @@ pub fn merge_runs_csv(shards: &[(PathBuf, Vec<u8>)]) -> Result<Merged, InputErro
     let scenario_col = header.iter().position(|c| c == "scenario");
     let index_col = header.iter().position(|c| c == "index").unwrap_or(0);
     let label_columns = header[..index_col].to_vec();
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let werr = |e: csv::Error| InputError::Parse {
-        path: PathBuf::from("merge"),
-        message: e.to_string(),
-    };
-    w.write_record(&header).map_err(werr)?;
+    let mut rows = Vec::with_capacity(rows_total);
     let mut batches = Vec::new();
     for mut b in blocks {
         b.rows.sort_by_key(|(i, _, _)| *i);
@@ -163,12 +188,12 @@ pub fn merge_runs_csv(shards: &[(PathBuf, Vec<u8>)]) -> Result<Merged, InputErro
             ));
         }
         let mut runs = Vec::with_capacity(b.rows.len());
-        for (k, (_, cells, path)) in b.rows.iter_mut().enumerate() {
+        for (k, (_, mut cells, path)) in b.rows.into_iter().enumerate() {
             if let (Some(c), Some((_, text)), 0) = (scenario_col, &b.scenario, k) {
                 cells[c] = text.clone();
             }
-            runs.push(record(&header, cells, path)?);
-            w.write_record(&*cells).map_err(werr)?;
+            runs.push(record(&header, &cells, &path)?);
+            rows.push(cells);
         }
         batches.push((
             b.labels,
@@ -178,15 +203,51 @@ pub fn merge_runs_csv(shards: &[(PathBuf, Vec<u8>)]) -> Result<Merged, InputErro
             },
         ));
     }
-    let csv = w.into_inner().map_err(|e| InputError::Parse {
-        path: PathBuf::from("merge"),
-        message: e.to_string(),
-    })?;
     Ok(Merged {
-        csv,
+        header,
+        rows,
         label_columns,
         batches,
     })
+}
+
+impl Merged {
+    /// The runs CSV, as the unsharded batch writes it.
+    pub fn to_csv(&self) -> Result<Vec<u8>, InputError> {
+        let fail = |message: String| InputError::Parse {
+            path: PathBuf::from("merge"),
+            message,
+        };
+        let mut w = csv::Writer::from_writer(Vec::new());
+        for cells in std::iter::once(&self.header).chain(&self.rows) {
+            w.write_record(cells).map_err(|e| fail(e.to_string()))?;
+        }
+        w.into_inner().map_err(|e| fail(e.to_string()))
+    }
+
+    /// Writes the merged runs to `path`, in the format its extension names
+    /// ([`crate::RunsFormat::of`]): byte for byte the unsharded batch's file.
+    pub fn write(&self, path: &Path) -> Result<(), InputError> {
+        match crate::RunsFormat::of(path) {
+            crate::RunsFormat::Csv => {
+                std::fs::write(path, self.to_csv()?).map_err(|source| InputError::Io {
+                    path: path.to_owned(),
+                    source,
+                })
+            }
+            crate::RunsFormat::Parquet => {
+                let file = std::fs::File::create(path).map_err(|source| InputError::Io {
+                    path: path.to_owned(),
+                    source,
+                })?;
+                let mut w = crate::runs_parquet::RunsParquetWriter::new(path, file, &self.header)?;
+                for r in &self.rows {
+                    w.push(r)?;
+                }
+                w.finish()
+            }
+        }
+    }
 }
 
 /// A row read back as the run it records (no path: the file keeps none).

@@ -125,7 +125,7 @@ pub(super) fn batch(a: BatchArgs) -> Result<(), Failure> {
                 scenario: Some(&t.resolved),
             })
             .collect();
-        mavguide_io::write_runs_csv(out, &rows).map_err(|e| Failure::Other(e.to_string()))?;
+        mavguide_io::write_runs(out, &rows).map_err(|e| Failure::Other(e.to_string()))?;
     }
     if let Some(path) = &a.plot {
         let runs = run_views(&results[0]);

@@ -146,7 +146,7 @@ pub(super) fn compare(a: CompareArgs) -> Result<(), Failure> {
                 })
             })
             .collect();
-        mavguide_io::write_runs_csv(out, &rows).map_err(|e| Failure::Other(e.to_string()))?;
+        mavguide_io::write_runs(out, &rows).map_err(|e| Failure::Other(e.to_string()))?;
     }
     if let Some(path) = &a.plot {
         draw(path, &a.picture, &first_map.world, &maps[0])?;

@@ -1,7 +1,7 @@
-//! `mavguide merge`: a batch's shards joined back into the unsharded batch's runs CSV.
+//! `mavguide merge`: a batch's shards joined back into the unsharded batch's runs file.
 
+use super::input;
 use super::outputs::{self, Output};
-use super::{input, write_file};
 use crate::args::MergeArgs;
 use crate::Failure;
 use mavguide_io::{BatchReport, CompareEntry, CompareMap, CompareReport, SweepBody, SweepPoint};
@@ -17,24 +17,38 @@ pub(super) fn merge(a: MergeArgs) -> Result<(), Failure> {
     }
     if a.out.is_none() && !a.json {
         return Err(Failure::Input(
-            "nothing to do: give --out ALL.csv, --json, or both".into(),
+            "nothing to do: give --out ALL.csv (or ALL.parquet), --json, or both".into(),
         ));
     }
     let inputs: Vec<&std::path::Path> = a.shards.iter().map(|p| p.as_path()).collect();
     outputs::check(&inputs, &[Output::file("--out", a.out.as_deref())])?;
-    let mut shards = Vec::with_capacity(a.shards.len());
-    for p in &a.shards {
-        let bytes = mavguide_io::read_runs_csv_bytes(p).map_err(input)?;
-        shards.push((p.clone(), bytes));
-    }
+    let shards = read_shards(&a.shards)?;
     let merged = mavguide_io::merge_runs_csv(&shards).map_err(input)?;
     if let Some(out) = &a.out {
-        write_file(out, &merged.csv)?;
+        merged
+            .write(out)
+            .map_err(|e| Failure::Other(e.to_string()))?;
     }
     if a.json {
         outln!("{}", summary_json(&merged)?);
     }
     Ok(())
+}
+
+/// The shards' runs files as CSV text. The parquet crate's reader can panic on a damaged file;
+/// `read_runs_shard` catches that and reports the file as bad input, so the panic's own message
+/// is silenced meanwhile (no other thread runs here).
+fn read_shards(
+    paths: &[std::path::PathBuf],
+) -> Result<Vec<(std::path::PathBuf, Vec<u8>)>, Failure> {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let shards: Result<Vec<_>, _> = paths
+        .iter()
+        .map(|p| mavguide_io::read_runs_shard(p).map(|bytes| (p.clone(), bytes)))
+        .collect();
+    std::panic::set_hook(hook);
+    shards.map_err(input)
 }
 
 /// The merged batches' summary, shaped as the command that flew them prints it.
