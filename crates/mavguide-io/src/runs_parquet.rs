@@ -172,7 +172,8 @@ impl<W: Write + Send> RunsParquetWriter<W> {
         })
     }
 
-    /// Adds one row of CSV cells (missing cells are empty).
+    /// Adds one row of CSV cells (missing cells are empty). After an error the row is partly
+    /// added: the writer is then good only for dropping (both callers stop at the error).
     pub(crate) fn push(&mut self, cells: &[String]) -> Result<(), InputError> {
         let row = self.rows_written + self.buffered + 1;
         for (k, c) in self.columns.iter_mut().enumerate() {
@@ -539,6 +540,7 @@ mod tests {
             e.contains("bad.parquet") && e.contains("row 2") && e.contains("`index`"),
             "{e}"
         );
+        let mut w = RunsParquetWriter::new(&p, Vec::new(), &header).unwrap();
         let e = w.push(&strings(&["2", ""])).unwrap_err().to_string();
         assert!(e.contains("`outcome`") && e.contains("empty"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
