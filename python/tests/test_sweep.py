@@ -3,6 +3,7 @@ a Dask cluster, gathered into one DataFrame that is the same whichever way it ra
 
 import os
 
+import distributed
 import pandas as pd
 import pytest
 
@@ -38,7 +39,6 @@ def test_chunks_do_not_change_the_result(local):
 
 
 def test_a_sweep_on_a_two_worker_dask_cluster_is_the_local_one(local):
-    distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster, distributed.Client(cluster) as client:
