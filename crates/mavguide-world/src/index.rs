@@ -1,39 +1,25 @@
-//! The spatial indexes over wall segments, and the queries the guidance and the simulator make
-//! of them: a uniform grid ([`Grid`]) answers the box queries (the sensors' candidates, the
-//! simulator's collision and clearance checks), an R-tree the nearest-wall query.
+//! The spatial index over wall segments, and the queries the guidance and the simulator make
+//! of it: a uniform grid ([`Grid`]) answers the box queries (the sensors' candidates, the
+//! simulator's collision and clearance checks) and the nearest-wall query.
 //!
-//! The grid answers a box query with exactly the walls the R-tree's envelope query gave (each
+//! The grid answers a box query with exactly the walls an R-tree's envelope query gave (each
 //! wall's bounding box meets the box, the same closed comparisons), each once, so every result
 //! built on it is the R-tree's, bit for bit; only the order differs, and every caller breaks
-//! ties by id.
+//! ties by id. The nearest wall is the least exact distance, lowest id on ties, searched ring
+//! by ring of cells outward until no wall further out can be as near.
 
 use mavguide_core::geometry::{point_segment_distance, segment_segment_distance};
 use mavguide_core::{Obstacle, ObstacleId, Vec2};
-use rstar::primitives::{GeomWithData, Line};
-use rstar::RTree;
 
-type Entry = GeomWithData<Line<[f64; 2]>, u32>;
-
-/// The walls' spatial indexes: the grid for box queries, an R-tree for the nearest wall.
+/// The walls' spatial index: a uniform grid.
 #[derive(Clone, Debug)]
 pub(crate) struct WallIndex {
-    tree: RTree<Entry>,
     grid: Grid,
-}
-
-fn pt(v: Vec2) -> [f64; 2] {
-    [v.east, v.north]
 }
 
 impl WallIndex {
     pub(crate) fn new(obstacles: &[Obstacle]) -> Self {
-        let entries = obstacles
-            .iter()
-            .enumerate()
-            .map(|(i, o)| GeomWithData::new(Line::new(pt(o.a), pt(o.b)), i as u32))
-            .collect();
         Self {
-            tree: RTree::bulk_load(entries),
             grid: Grid::new(obstacles),
         }
     }
@@ -54,27 +40,14 @@ impl WallIndex {
     }
 
     /// The nearest obstacle to `p` by exact distance (core's `point_segment_distance`), lowest
-    /// id on ties.
+    /// id on ties. `None` for a non-finite `p` or no obstacles.
     pub(crate) fn nearest(&self, obstacles: &[Obstacle], p: Vec2) -> Option<(ObstacleId, f64)> {
         if !p.is_finite() {
             return None;
         }
-        let mut best: Option<(u32, f64)> = None;
-        for (e, d2) in self.tree.nearest_neighbor_iter_with_distance_2(&pt(p)) {
-            if let Some((_, bd)) = best {
-                // rstar's distance may differ from core's by rounding: look a little further.
-                let lim = bd + 1e-9 * (1.0 + bd);
-                if d2 > lim * lim {
-                    break;
-                }
-            }
-            let o = &obstacles[e.data as usize];
-            let d = point_segment_distance(p, o.a, o.b);
-            if best.is_none_or(|(bid, bd)| d < bd || (d == bd && e.data < bid)) {
-                best = Some((e.data, d));
-            }
-        }
-        best.map(|(id, d)| (ObstacleId(id), d))
+        self.grid
+            .nearest(obstacles, p)
+            .map(|(id, d)| (ObstacleId(id), d))
     }
 
     /// The obstacle with the least exact distance to the segment `p0`-`p1`, among those within
@@ -158,6 +131,9 @@ const ID_BITS: u32 = FIRST_ROW - 1;
 #[derive(Clone, Debug)]
 struct Grid {
     origin: Vec2,
+    /// The walls' bounding box's upper corner (`origin` is its lower).
+    top: Vec2,
+    side: f64,
     inv_cell: f64,
     nx: u32,
     ny: u32,
@@ -199,6 +175,8 @@ impl Grid {
         let ny = (h / side).ceil().max(1.0) as u32;
         let mut grid = Grid {
             origin: lo,
+            top: hi,
+            side,
             inv_cell: 1.0 / side,
             nx,
             ny,
@@ -277,6 +255,85 @@ impl Grid {
         )
     }
 
+    /// The wall nearest the finite point `p` by exact distance, lowest id on ties: the
+    /// oversize walls, then the cells ring by ring about `p`'s, until every wall not yet seen
+    /// (wholly outside the rings searched) is provably further than the best found.
+    fn nearest(&self, obstacles: &[Obstacle], p: Vec2) -> Option<(u32, f64)> {
+        let mut best = None;
+        for &id in &self.oversize {
+            keep_nearer(&mut best, obstacles, p, id);
+        }
+        let (cx, cy) = (i64::from(self.col(p.east)), i64::from(self.row(p.north)));
+        let (nx, ny) = (i64::from(self.nx), i64::from(self.ny));
+        for k in 0.. {
+            let block = CellBlock {
+                x0: (cx - k).max(0),
+                y0: (cy - k).max(0),
+                x1: (cx + k).min(nx - 1),
+                y1: (cy + k).min(ny - 1),
+            };
+            for iy in block.y0..=block.y1 {
+                let on_edge_row = iy == cy - k || iy == cy + k;
+                let mut visit = |ix: i64| {
+                    let c = self.cell(ix as u32, iy as u32);
+                    let entries = &self.ids[self.starts[c] as usize..self.starts[c + 1] as usize];
+                    for &e in entries {
+                        keep_nearer(&mut best, obstacles, p, e & ID_BITS);
+                    }
+                };
+                if on_edge_row {
+                    (block.x0..=block.x1).for_each(&mut visit);
+                } else {
+                    [cx - k, cx + k]
+                        .into_iter()
+                        .filter(|&ix| (0..nx).contains(&ix))
+                        .for_each(&mut visit);
+                }
+            }
+            let whole = block.x0 == 0 && block.y0 == 0 && block.x1 == nx - 1 && block.y1 == ny - 1;
+            if whole || best.is_some_and(|(_, bd)| bd < self.distance_beyond(p, &block)) {
+                break;
+            }
+        }
+        best
+    }
+
+    /// A lower bound on the exact distance from `p` to any wall not listed in the cells of
+    /// `block`: such a wall's box lies wholly beyond one of the block's sides (the cell
+    /// functions are monotone), inside the walls' bounding box. Rounding is allowed for
+    /// generously (a bound a little low only searches one ring more).
+    fn distance_beyond(&self, p: Vec2, block: &CellBlock) -> f64 {
+        let (lo, hi) = (self.origin, self.top);
+        let scale = 1.0 + abs_max(lo).max(abs_max(hi)).max(abs_max(p));
+        let slack = 1e-9 * scale;
+        let edge_e = |ix: i64| lo.east + ix as f64 * self.side;
+        let edge_n = |iy: i64| lo.north + iy as f64 * self.side;
+        let (nx, ny) = (i64::from(self.nx), i64::from(self.ny));
+        let mut beyond = f64::INFINITY;
+        let mut region = |a: Vec2, b: Vec2| {
+            let de = (a.east - slack - p.east)
+                .max(p.east - b.east - slack)
+                .max(0.0);
+            let dn = (a.north - slack - p.north)
+                .max(p.north - b.north - slack)
+                .max(0.0);
+            beyond = beyond.min(de.hypot(dn));
+        };
+        if block.x0 > 0 {
+            region(lo, Vec2::new(edge_e(block.x0), hi.north));
+        }
+        if block.x1 < nx - 1 {
+            region(Vec2::new(edge_e(block.x1 + 1), lo.north), hi);
+        }
+        if block.y0 > 0 {
+            region(lo, Vec2::new(hi.east, edge_n(block.y0)));
+        }
+        if block.y1 < ny - 1 {
+            region(Vec2::new(lo.east, edge_n(block.y1 + 1)), hi);
+        }
+        beyond * (1.0 - 1e-9) - slack
+    }
+
     /// The walls whose bounding box meets `b` (closed), each once: a wall is reported in the
     /// first cell of the query its box meets. Nothing when `valid` is false.
     fn query<'a>(&'a self, obstacles: &'a [Obstacle], b: Aabb, valid: bool) -> Candidates<'a> {
@@ -302,6 +359,28 @@ impl Grid {
             it.oversize = self.oversize.len();
         }
         it
+    }
+}
+
+/// Cells `x0..=x1` by `y0..=y1`, within the grid.
+#[derive(Clone, Copy, Debug)]
+struct CellBlock {
+    x0: i64,
+    y0: i64,
+    x1: i64,
+    y1: i64,
+}
+
+fn abs_max(v: Vec2) -> f64 {
+    v.east.abs().max(v.north.abs())
+}
+
+/// Makes `best` wall `id` if it is nearer `p` than `best`, or as near with a lower id.
+fn keep_nearer(best: &mut Option<(u32, f64)>, obstacles: &[Obstacle], p: Vec2, id: u32) {
+    let o = &obstacles[id as usize];
+    let d = point_segment_distance(p, o.a, o.b);
+    if best.is_none_or(|(bid, bd)| d < bd || (d == bd && id < bid)) {
+        *best = Some((id, d));
     }
 }
 
@@ -430,6 +509,18 @@ mod tests {
             !index.grid.oversize.is_empty(),
             "the test needs oversize walls"
         );
+        let tree = rstar::RTree::bulk_load(
+            obstacles
+                .iter()
+                .enumerate()
+                .map(|(i, o)| {
+                    rstar::primitives::GeomWithData::new(
+                        rstar::primitives::Line::new([o.a.east, o.a.north], [o.b.east, o.b.north]),
+                        i as u32,
+                    )
+                })
+                .collect(),
+        );
         for k in 0..3000 {
             let c = Vec2::new(rng.next() * 600.0 - 50.0, rng.next() * 600.0 - 50.0);
             // Some queries exactly on wall coordinates, where the closed comparisons matter.
@@ -445,14 +536,148 @@ mod tests {
                 [c.east - h[0], c.north - h[1]],
                 [c.east + h[0], c.north + h[1]],
             );
-            let mut tree: Vec<u32> = index
-                .tree
+            let mut tree: Vec<u32> = tree
                 .locate_in_envelope_intersecting(&env)
                 .map(|e| e.data)
                 .collect();
             tree.sort_unstable();
             assert_eq!(grid, tree, "at {c:?} r {r}");
         }
+    }
+
+    /// The nearest wall as the index answered it with an R-tree before the grid did: rstar's
+    /// nearest-neighbour walk, confirmed by the exact distance.
+    fn nearest_by_r_tree(obstacles: &[Obstacle], p: Vec2) -> Option<(u32, f64)> {
+        use rstar::primitives::{GeomWithData, Line};
+        let tree = rstar::RTree::bulk_load(
+            obstacles
+                .iter()
+                .enumerate()
+                .map(|(i, o)| {
+                    GeomWithData::new(
+                        Line::new([o.a.east, o.a.north], [o.b.east, o.b.north]),
+                        i as u32,
+                    )
+                })
+                .collect(),
+        );
+        let mut best: Option<(u32, f64)> = None;
+        for (e, d2) in tree.nearest_neighbor_iter_with_distance_2(&[p.east, p.north]) {
+            if let Some((_, bd)) = best {
+                let lim = bd + 1e-9 * (1.0 + bd);
+                if d2 > lim * lim {
+                    break;
+                }
+            }
+            keep_nearer(&mut best, obstacles, p, e.data);
+        }
+        best
+    }
+
+    /// Every wall in id order, the first of the least distance kept.
+    fn nearest_by_scan(obstacles: &[Obstacle], p: Vec2) -> Option<(u32, f64)> {
+        let mut best: Option<(u32, f64)> = None;
+        for (id, o) in obstacles.iter().enumerate() {
+            let d = point_segment_distance(p, o.a, o.b);
+            if best.is_none_or(|(_, bd)| d < bd) {
+                best = Some((id as u32, d));
+            }
+        }
+        best
+    }
+
+    /// Query points: anywhere about the walls, far from all of them, on their end points
+    /// (shared by the walls of a closed ring: a tie at distance 0), halfway between the
+    /// parallel walls (a tie at 5 m), on cell edges.
+    fn nearest_queries(rng: &mut Lcg, obstacles: &[Obstacle], n: usize) -> Vec<Vec2> {
+        (0..n)
+            .map(|k| match k % 8 {
+                0 | 1 => Vec2::new(rng.next() * 700.0 - 100.0, rng.next() * 700.0 - 100.0),
+                2 => {
+                    let far = [1e3, 1e4, 1e6][k % 3];
+                    let a = rng.next() * std::f64::consts::TAU;
+                    Vec2::new(250.0 + far * a.cos(), 250.0 + far * a.sin())
+                }
+                3 => obstacles[k % obstacles.len()].a,
+                4 => obstacles[k % obstacles.len()].b,
+                5 => Vec2::new(5.0 + 10.0 * (k % 50) as f64, rng.next() * 500.0),
+                6 => Vec2::new((k % 50) as f64 * 10.0, (k % 37) as f64 * 10.0),
+                _ => {
+                    let o = &obstacles[k % obstacles.len()];
+                    o.a + (o.b - o.a) * 0.5
+                }
+            })
+            .collect()
+    }
+
+    /// Walls as [`walls`] gives, and closed rings whose walls share their end points.
+    fn walls_and_rings(rng: &mut Lcg) -> Vec<Obstacle> {
+        let mut w = walls(rng);
+        for _ in 0..200 {
+            let c = Vec2::new(rng.next() * 500.0, rng.next() * 500.0);
+            let n = 3 + (rng.next() * 6.0) as usize;
+            let corner = |i: usize| {
+                let a = i as f64 / n as f64 * std::f64::consts::TAU;
+                c + Vec2::new(8.0 * a.cos(), 8.0 * a.sin())
+            };
+            w.extend((0..n).map(|i| wall(corner(i), corner((i + 1) % n))));
+        }
+        w
+    }
+
+    #[test]
+    fn the_nearest_wall_is_the_r_tree_s_and_the_scan_s() {
+        let mut rng = Lcg(2024);
+        let obstacles = walls_and_rings(&mut rng);
+        let index = WallIndex::new(&obstacles);
+        assert!(
+            !index.grid.oversize.is_empty(),
+            "the test needs oversize walls"
+        );
+        let mut ties = 0;
+        for p in nearest_queries(&mut rng, &obstacles, 4000) {
+            let grid = index.nearest(&obstacles, p).map(|(id, d)| (id.0, d));
+            let scan = nearest_by_scan(&obstacles, p);
+            assert_eq!(grid, scan, "at {p:?}");
+            assert_eq!(grid, nearest_by_r_tree(&obstacles, p), "at {p:?}");
+            let (id, d) = scan.expect("walls");
+            let tied = obstacles
+                .iter()
+                .filter(|o| point_segment_distance(p, o.a, o.b) == d)
+                .count();
+            ties += usize::from(tied > 1);
+            assert!(id < obstacles.len() as u32);
+        }
+        assert!(ties > 300, "the test needs ties, had {ties}");
+    }
+
+    #[test]
+    fn the_nearest_wall_on_sparse_and_degenerate_maps() {
+        let mut rng = Lcg(7);
+        let maps: Vec<Vec<Obstacle>> = vec![
+            vec![wall(Vec2::new(0.0, 0.0), Vec2::new(10.0, 0.0))],
+            vec![wall(Vec2::new(3.0, 3.0), Vec2::new(3.0, 3.0 + 1e-3))],
+            (0..100)
+                .map(|i| wall(Vec2::new(i as f64, 5.0), Vec2::new(i as f64 + 1.0, 5.0)))
+                .collect(),
+            // Two clusters far apart: most cells empty.
+            (0..400)
+                .map(|i| {
+                    let base = if i % 2 == 0 { 0.0 } else { 20_000.0 };
+                    let a = Vec2::new(base + rng.next() * 50.0, base + rng.next() * 50.0);
+                    wall(a, a + Vec2::new(1.0, 2.0))
+                })
+                .collect(),
+        ];
+        for obstacles in maps {
+            let index = WallIndex::new(&obstacles);
+            for p in nearest_queries(&mut rng, &obstacles, 800) {
+                let grid = index.nearest(&obstacles, p).map(|(id, d)| (id.0, d));
+                assert_eq!(grid, nearest_by_scan(&obstacles, p), "at {p:?}");
+            }
+            assert_eq!(index.nearest(&obstacles, Vec2::new(f64::NAN, 0.0)), None);
+        }
+        assert_eq!(WallIndex::new(&[]).nearest(&[], Vec2::new(1.0, 1.0)), None);
     }
 
     #[test]

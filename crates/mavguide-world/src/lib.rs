@@ -5,9 +5,9 @@
 //! (see [`MapError`] for what is rejected), optionally splits long walls, and turns every ring
 //! edge and line edge into a core [`Obstacle`] carrying the Voronoi vector heading at each end
 //! (thesis section 3.2, `ret_obs.m`; ring orientation is worked out from signed areas, see the
-//! `voronoi` module docs). Obstacles go into an R-tree for the queries the guidance and the
-//! simulator need: candidates near a point, the nearest wall, the closest wall to a path segment,
-//! and whether a point is inside a building.
+//! `voronoi` module docs). Obstacles go into a uniform grid for the queries the guidance and
+//! the simulator need (candidates near a point, the nearest wall, the closest wall to a path
+//! segment), the buildings' boxes into an R-tree for whether a point is inside a building.
 //!
 //! Obstacle ids are deterministic: features in the given order, then rings (outer first, then
 //! holes) or lines, then edges in vertex order (a ring's last edge runs from its last vertex back

@@ -432,9 +432,19 @@ fn spatial_index_agrees_with_brute_force() {
     let mut rng = Lcg(12345);
     let w = random_city(&mut rng);
     let obs = w.obstacles();
-    for _ in 0..2000 {
-        let p = v(rng.next() * 560.0 - 40.0, rng.next() * 560.0 - 40.0);
-        // nearest_wall
+    for k in 0..3000 {
+        // Anywhere about the city, on wall end points (shared by two walls: a tie at 0), far
+        // from every wall.
+        let p = match k % 6 {
+            0 => obs[k % obs.len()].a,
+            1 => obs[k % obs.len()].b,
+            2 => v(
+                250.0 + 5e4 * (k as f64).cos(),
+                250.0 + 5e4 * (k as f64).sin(),
+            ),
+            _ => v(rng.next() * 560.0 - 40.0, rng.next() * 560.0 - 40.0),
+        };
+        // nearest_wall: the least distance, the lowest id on ties
         let mut best = (0usize, f64::INFINITY);
         for (i, o) in obs.iter().enumerate() {
             let d = point_segment_distance(p, o.a, o.b);
