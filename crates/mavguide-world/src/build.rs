@@ -52,23 +52,27 @@ pub(crate) fn build(
     features: Vec<MapFeature>,
     opts: &BuildOptions,
 ) -> Result<(World, Vec<Warning>), MapError> {
-    let (walls, warnings) = validated_walls(features, opts)?;
-    Ok((index_and_measure(walls), warnings))
+    let (walls, warnings, building_index) = validated_walls(features, opts)?;
+    Ok((index_and_measure(walls, building_index), warnings))
 }
+
+/// An R-tree of the buildings' boxes (their outer rings'), each with its building's index.
+type BuildingIndex = RTree<GeomWithData<Rectangle<[f64; 2]>, usize>>;
 
 /// What [`build`] checks and warns of, without building the world's indexes.
 pub(crate) fn check(
     features: &[MapFeature],
     opts: &BuildOptions,
 ) -> Result<Vec<Warning>, MapError> {
-    validated_walls(features.iter().collect(), opts).map(|(_, warnings)| warnings)
+    validated_walls(features.iter().collect(), opts).map(|(_, warnings, _)| warnings)
 }
 
-/// The walls of a valid map (features consumed, or borrowed, in order), and its warnings.
+/// The walls of a valid map (features consumed, or borrowed, in order), its warnings, and the
+/// R-tree of its buildings' boxes.
 fn validated_walls<F: Borrow<MapFeature>>(
     features: Vec<F>,
     opts: &BuildOptions,
-) -> Result<(Walls, Vec<Warning>), MapError> {
+) -> Result<(Walls, Vec<Warning>, BuildingIndex), MapError> {
     if let Some(m) = opts.max_segment_m {
         if !m.is_finite() || m <= 0.0 {
             return Err(MapError::whole_map(format!(
@@ -85,9 +89,9 @@ fn validated_walls<F: Borrow<MapFeature>>(
     let items = clean_and_validate(features)?;
     // Overlapping buildings: candidate pairs from an R-tree of bounding boxes, then geo's
     // relate (interiors intersecting). Buildings that merely share a wall do not warn.
-    let warnings = overlap_warnings(&items);
+    let (warnings, building_index) = overlap_warnings(&items);
     let walls = make_obstacles(items, opts)?;
-    Ok((walls, warnings))
+    Ok((walls, warnings, building_index))
 }
 
 /// Refuses a map that would have more than [`MAX_OBSTACLES`] walls, counted before anything is
@@ -309,8 +313,10 @@ impl Walls {
     }
 }
 
-/// The world of `w`: its indexes and statistics.
-fn index_and_measure(w: Walls) -> World {
+/// The world of `w`: its indexes and statistics. `building_index` is over the boxes of
+/// `w`'s buildings, in order (the polygons' boxes [`overlap_warnings`] indexed: one building
+/// per polygon, in order).
+fn index_and_measure(w: Walls, building_index: BuildingIndex) -> World {
     let Walls {
         obstacles,
         obstacle_feature,
@@ -340,13 +346,7 @@ fn index_and_measure(w: Walls) -> World {
         inside_corners,
         outside_corners,
     };
-    let building_index = RTree::bulk_load(
-        buildings
-            .iter()
-            .enumerate()
-            .map(|(i, b)| GeomWithData::new(rect(&b.rings[0]), i))
-            .collect(),
-    );
+    debug_assert_eq!(building_index.size(), buildings.len());
     let index = WallIndex::new(&obstacles);
     World {
         obstacles,
@@ -380,7 +380,9 @@ fn geo_polygon(rings: &[Vec<Vec2>]) -> Polygon<f64> {
     Polygon::new(ls(&rings[0]), rings[1..].iter().map(ls).collect())
 }
 
-fn overlap_warnings(items: &[Item]) -> Vec<Warning> {
+/// Warnings of overlapping buildings, and the R-tree of the polygons' boxes it found the
+/// candidate pairs with (the world's building index).
+fn overlap_warnings(items: &[Item]) -> (Vec<Warning>, BuildingIndex) {
     let polys: Vec<(usize, usize, &[Vec<Vec2>])> = items
         .iter()
         .filter_map(|it| match &it.kind {
@@ -431,5 +433,5 @@ fn overlap_warnings(items: &[Item]) -> Vec<Warning> {
             }
         }
     }
-    warnings
+    (warnings, tree)
 }

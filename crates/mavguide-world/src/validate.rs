@@ -285,7 +285,7 @@ fn check_polygon_scanning(rings: &[Chain], scan_max_edges: usize) -> Result<(), 
 
     // 1. Every pair of edges that meet: within a ring (unless adjacent) an error; between two
     //    rings an error if they cross or overlap, else a touch point, kept for 2-4.
-    let mut edges: Vec<RingEdge> = Vec::new();
+    let mut edges: Vec<RingEdge> = Vec::with_capacity(rings.iter().map(|r| r.pts.len()).sum());
     for (r, ring) in rings.iter().enumerate() {
         let n = ring.pts.len();
         for k in 0..n {
@@ -299,8 +299,14 @@ fn check_polygon_scanning(rings: &[Chain], scan_max_edges: usize) -> Result<(), 
     // A ring alone collects no touch points (those are between rings), so the order its edge
     // pairs are met in changes nothing; a small one is scanned pair by pair, with the R-tree's
     // own envelope test, rather than given an R-tree of its own.
+    // The scan meets only the pairs it uses (an edge and a later one), each edge's box computed
+    // once.
     let tree =
         (rings.len() > 1 || edges.len() > scan_max_edges).then(|| RTree::bulk_load(edges.clone()));
+    let boxes: Vec<AABB<[f64; 2]>> = match tree {
+        Some(_) => Vec::new(),
+        None => edges.iter().map(RTreeObject::envelope).collect(),
+    };
     let mut candidates: Vec<(usize, usize)> = Vec::new();
     let seg = |(r, k): (usize, usize)| {
         let ring = &rings[r].pts;
@@ -317,7 +323,7 @@ fn check_polygon_scanning(rings: &[Chain], scan_max_edges: usize) -> Result<(), 
         }
     };
     let mut touches: Vec<Touch> = Vec::new();
-    for e in &edges {
+    for (i, e) in edges.iter().enumerate() {
         let (r1, k1) = e.data;
         let (p0, p1) = seg(e.data);
         let env = AABB::from_corners(e.geom().from, e.geom().to);
@@ -328,10 +334,9 @@ fn check_polygon_scanning(rings: &[Chain], scan_max_edges: usize) -> Result<(), 
                 candidates.extend(tree.locate_in_envelope_intersecting(&env).map(|c| c.data))
             }
             None => candidates.extend(
-                edges
-                    .iter()
-                    .filter(|c| c.envelope().intersects(&env))
-                    .map(|c| c.data),
+                (i + 1..edges.len())
+                    .filter(|&j| boxes[j].intersects(&env))
+                    .map(|j| edges[j].data),
             ),
         }
         for &(r2, k2) in &candidates {
