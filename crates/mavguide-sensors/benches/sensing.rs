@@ -4,8 +4,9 @@
 //! poses spread uniformly over each city; and side by side, at up to 10^5 walls, a linear scan of
 //! every wall answering the same two ray queries, as the thesis's m-files do (`get_dist_array`
 //! over all walls). Before timing, each size checks that the linear scan gives exactly the
-//! R-tree sensing's answer at every pose. Prints one table (nanoseconds per step, growth against
-//! the smallest city, the linear/R-tree ratio), then criterion's measurements.
+//! indexed sensing's answer at the first 256 poses. Prints one table (nanoseconds per step, the
+//! least of 7 rounds taking the sizes in turn; growth against the smallest city; the
+//! linear/index ratio), then criterion's measurements.
 //!
 //! `cargo bench -p mavguide-sensors --bench sensing` (`MAVGUIDE_BENCH_SIZES=1000,100000` to pick;
 //! the linear scan runs only at sizes up to `MAVGUIDE_BENCH_LINEAR_MAX`, default 100000)
@@ -88,7 +89,7 @@ fn linear_observe(world: &World, spec: RaySensorSpec, (p, h, t): Pose) -> Observ
     }
 }
 
-fn rtree_observe(sensors: &mut Sensors<'_>, (p, h, t): Pose) -> Observation {
+fn indexed_observe(sensors: &mut Sensors<'_>, (p, h, t): Pose) -> Observation {
     match sensors.sense(p, h, t) {
         Sensing::Rays(o) => o,
         Sensing::Scan(_) => unreachable!("ray sensors"),
@@ -110,6 +111,9 @@ fn time_per_step(poses: &[Pose], min: Duration, mut f: impl FnMut(Pose) -> Obser
         }
     }
 }
+
+/// Rounds of the table's timing (each size 0.2 s per round).
+const ROUNDS: usize = 7;
 
 fn env_sizes(name: &str) -> Option<Vec<usize>> {
     std::env::var(name)
@@ -139,26 +143,36 @@ fn main() {
         cities.push((n, world, poses(area, 1024)));
     }
 
-    println!("thesis two-ray sensing per step, nanoseconds (mean over a fixed set of poses)");
+    // The sizes in turn, ROUNDS times, the least mean of each kept: load from other work on
+    // the machine only ever adds time, so the least is the one to compare across sizes.
+    let mut least = vec![f64::INFINITY; cities.len()];
+    for _ in 0..ROUNDS {
+        for ((_, world, poses), least) in cities.iter().zip(&mut least) {
+            let mut sensors = Sensors::new(world, &config);
+            let t = time_per_step(poses, Duration::from_millis(200), |q| {
+                indexed_observe(&mut sensors, q)
+            });
+            *least = least.min(t);
+        }
+    }
+    println!(
+        "thesis two-ray sensing per step, nanoseconds (mean over a fixed set of poses, least of {ROUNDS} rounds)"
+    );
     println!(
         "{:>9} {:>12} {:>10} {:>14} {:>10} {:>14}",
-        "walls", "R-tree", "growth", "linear scan", "ratio", "poses checked"
+        "walls", "index", "growth", "linear scan", "ratio", "poses checked"
     );
-    let mut first: Option<f64> = None;
-    for (n, world, poses) in &cities {
+    for ((n, world, poses), &indexed) in cities.iter().zip(&least) {
         let mut sensors = Sensors::new(world, &config);
-        let rtree = time_per_step(poses, Duration::from_millis(500), |q| {
-            rtree_observe(&mut sensors, q)
-        });
-        let growth = rtree / *first.get_or_insert(rtree);
+        let growth = indexed / least[0];
         let (linear, checked) = if *n <= linear_max {
             // The linear scan is slow at 10^5 walls: check and time it over fewer poses.
             let few = &poses[..256.min(poses.len())];
             for &q in few {
                 assert_eq!(
                     linear_observe(world, spec, q),
-                    rtree_observe(&mut sensors, q),
-                    "linear scan and R-tree sensing disagree at {q:?}"
+                    indexed_observe(&mut sensors, q),
+                    "linear scan and indexed sensing disagree at {q:?}"
                 );
             }
             let t = time_per_step(few, Duration::from_millis(500), |q| {
@@ -171,10 +185,10 @@ fn main() {
         println!(
             "{:>9} {:>12.1} {:>9.2}x {:>14} {:>10} {:>14}",
             world.obstacles().len(),
-            rtree,
+            indexed,
             growth,
             linear.map_or("-".into(), |t| format!("{t:.0}")),
-            linear.map_or("-".into(), |t| format!("{:.0}x", t / rtree)),
+            linear.map_or("-".into(), |t| format!("{:.0}x", t / indexed)),
             checked
         );
     }
@@ -189,10 +203,10 @@ fn main() {
         let walls = world.obstacles().len();
         let mut sensors = Sensors::new(world, &config);
         let mut k = 0;
-        g.bench_with_input(BenchmarkId::new("rtree", walls), poses, |b, poses| {
+        g.bench_with_input(BenchmarkId::new("index", walls), poses, |b, poses| {
             b.iter(|| {
                 k = (k + 1) % poses.len();
-                rtree_observe(&mut sensors, black_box(poses[k]))
+                indexed_observe(&mut sensors, black_box(poses[k]))
             })
         });
         if *n <= linear_max {
