@@ -509,18 +509,7 @@ mod tests {
             !index.grid.oversize.is_empty(),
             "the test needs oversize walls"
         );
-        let tree = rstar::RTree::bulk_load(
-            obstacles
-                .iter()
-                .enumerate()
-                .map(|(i, o)| {
-                    rstar::primitives::GeomWithData::new(
-                        rstar::primitives::Line::new([o.a.east, o.a.north], [o.b.east, o.b.north]),
-                        i as u32,
-                    )
-                })
-                .collect(),
-        );
+        let tree = r_tree(&obstacles);
         for k in 0..3000 {
             let c = Vec2::new(rng.next() * 600.0 - 50.0, rng.next() * 600.0 - 50.0);
             // Some queries exactly on wall coordinates, where the closed comparisons matter.
@@ -545,11 +534,13 @@ mod tests {
         }
     }
 
-    /// The nearest wall as the index answered it with an R-tree before the grid did: rstar's
-    /// nearest-neighbour walk, confirmed by the exact distance.
-    fn nearest_by_r_tree(obstacles: &[Obstacle], p: Vec2) -> Option<(u32, f64)> {
+    type Tree =
+        rstar::RTree<rstar::primitives::GeomWithData<rstar::primitives::Line<[f64; 2]>, u32>>;
+
+    /// The R-tree of the walls the index kept before the grid answered the nearest wall.
+    fn r_tree(obstacles: &[Obstacle]) -> Tree {
         use rstar::primitives::{GeomWithData, Line};
-        let tree = rstar::RTree::bulk_load(
+        rstar::RTree::bulk_load(
             obstacles
                 .iter()
                 .enumerate()
@@ -560,7 +551,12 @@ mod tests {
                     )
                 })
                 .collect(),
-        );
+        )
+    }
+
+    /// The nearest wall as the index answered it with an R-tree before the grid did: rstar's
+    /// nearest-neighbour walk, confirmed by the exact distance.
+    fn nearest_by_r_tree(tree: &Tree, obstacles: &[Obstacle], p: Vec2) -> Option<(u32, f64)> {
         let mut best: Option<(u32, f64)> = None;
         for (e, d2) in tree.nearest_neighbor_iter_with_distance_2(&[p.east, p.north]) {
             if let Some((_, bd)) = best {
@@ -634,12 +630,13 @@ mod tests {
             !index.grid.oversize.is_empty(),
             "the test needs oversize walls"
         );
+        let tree = r_tree(&obstacles);
         let mut ties = 0;
         for p in nearest_queries(&mut rng, &obstacles, 4000) {
             let grid = index.nearest(&obstacles, p).map(|(id, d)| (id.0, d));
             let scan = nearest_by_scan(&obstacles, p);
             assert_eq!(grid, scan, "at {p:?}");
-            assert_eq!(grid, nearest_by_r_tree(&obstacles, p), "at {p:?}");
+            assert_eq!(grid, nearest_by_r_tree(&tree, &obstacles, p), "at {p:?}");
             let (id, d) = scan.expect("walls");
             let tied = obstacles
                 .iter()
