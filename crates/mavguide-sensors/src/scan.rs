@@ -5,17 +5,76 @@
 use mavguide_core::geometry::{point_segment_distance, ray_segment_hit_along};
 use mavguide_core::{ray_direction, Angle, Heading, ScanGeometry, Vec2};
 use mavguide_world::World;
+use std::sync::{Arc, Mutex, Weak};
 
 /// A scanning range sensor over one world.
 #[derive(Clone, Debug)]
 pub struct ScanSensor<'w> {
     world: &'w World,
     geometry: ScanGeometry,
+    /// Its rays, shared with every other sensor of the same fan (see [`Fan::shared`]).
+    fan: Arc<Fan>,
+}
+
+/// What the scan needs of its rays' directions, worked out once per field of view and ray
+/// count.
+#[derive(Debug)]
+struct Fan {
+    /// The field of view's bits and the ray count it was built for.
+    key: (u64, u16),
     /// (sin, cos) of each ray's offset from the heading.
     offsets: Vec<(f64, f64)>,
     /// Each ray's pseudo-angle from the heading (see [`pseudo_angle`]), increasing with the ray
     /// index.
     pseudo: Vec<f64>,
+    /// A lookup table over pseudo-angles in [-2, 2], which finds a wedge's rays without a
+    /// binary search: `bins[b]` is the number of rays below the edge `-2 + b / bin_scale`.
+    bins: Vec<u16>,
+    /// Bins per unit of pseudo-angle, a power of two.
+    bin_scale: f64,
+}
+
+/// The fans in use, so that N flights with the same scan (the vector environment's) read one
+/// copy of its tables from the cache instead of N.
+static FANS: Mutex<Vec<Weak<Fan>>> = Mutex::new(Vec::new());
+
+impl Fan {
+    /// The fan of `geometry` (clamped): one in use if there is one, else a new one.
+    fn shared(geometry: ScanGeometry) -> Arc<Fan> {
+        let key = (geometry.fov.radians().to_bits(), geometry.rays);
+        // The tables are rebuilt the same from the key: a poisoned lock holds nothing wrong.
+        let mut fans = FANS.lock().unwrap_or_else(|e| e.into_inner());
+        fans.retain(|f| f.strong_count() > 0);
+        if let Some(fan) = fans.iter().filter_map(Weak::upgrade).find(|f| f.key == key) {
+            return fan;
+        }
+        let fan = Arc::new(Fan::new(geometry, key));
+        fans.push(Arc::downgrade(&fan));
+        fan
+    }
+
+    fn new(geometry: ScanGeometry, key: (u64, u16)) -> Fan {
+        let offsets: Vec<_> = (0..geometry.rays as usize)
+            .map(|i| geometry.offset_sin_cos(i))
+            .collect();
+        let pseudo: Vec<f64> = offsets.iter().map(|&(s, c)| pseudo_angle(s, c)).collect();
+        // A power of two, so that the bins' edges are exact.
+        let bins = (4 * offsets.len()).next_power_of_two().max(MIN_BINS);
+        let bin_scale = bins as f64 / 4.0;
+        let bins = (0..=bins)
+            .map(|b| {
+                let edge = -2.0 + b as f64 / bin_scale;
+                pseudo.partition_point(|&q| q < edge) as u16
+            })
+            .collect();
+        Fan {
+            key,
+            offsets,
+            pseudo,
+            bins,
+            bin_scale,
+        }
+    }
 }
 
 /// A number that grows monotonically with the clockwise angle of the body-frame direction
@@ -80,19 +139,85 @@ fn sin_cos(h: Heading) -> (f64, f64) {
     (r.sin(), r.cos())
 }
 
+/// The most walls [`ScanSensor::scan_into`] sorts on the stack (a power of two); the rest of
+/// a crowded map's are tested after them, unsorted.
+const NEAREST_MAX: usize = 32;
+
+/// Below this distance, metres, walls are sorted as if the aircraft were on them.
+const ON_IT_ORDER_M: f64 = 1e-6;
+
+/// Where one scan looks from.
+struct View {
+    position: Vec2,
+    /// (sin, cos) of the heading.
+    hsc: (f64, f64),
+    range: f64,
+}
+
+/// A wall near the aircraft, as the scan tests it.
+#[derive(Clone, Copy, Default)]
+struct Wall {
+    a: Vec2,
+    b: Vec2,
+    /// Its distance from the aircraft, metres.
+    distance: f64,
+    /// No ray's hit on this wall, as `ray_segment_hit_along` computes it, is less than this
+    /// (minus infinity when the aircraft is so close to the wall's line that rounding could
+    /// bring a grazing ray's hit much nearer than the wall).
+    nearest_hit: f64,
+}
+
+impl Wall {
+    fn new(view: &View, a: Vec2, b: Vec2) -> Self {
+        let distance = point_segment_distance(view.position, a, b);
+        Wall {
+            a,
+            b,
+            distance,
+            nearest_hit: if far_from_line(view, a, b) {
+                distance * (1.0 - 1e-9) - 1e-9
+            } else {
+                f64::NEG_INFINITY
+            },
+        }
+    }
+
+    /// Where the `k`th wall met goes in the order walls are tested: by distance (never
+    /// negative, so its bits sort as integers; the lowest bits, far below a micrometre, give
+    /// way to `k`), the walls the aircraft is on (distance 0 here) first, in the order met.
+    fn order(&self, k: usize) -> u64 {
+        let d = if self.distance < ON_IT_ORDER_M {
+            0.0
+        } else {
+            self.distance
+        };
+        (d.to_bits() & !(NEAREST_MAX as u64 - 1)) | k as u64
+    }
+}
+
+/// True when the aircraft is at least 1e-4 of `S` from the line of the wall `a`-`b`, where `S`
+/// bounds the distances involved (the wall's length, the aircraft's to `a`, the range). Then a
+/// ray's hit, the ratio of two cross products, is computed to a relative error of some
+/// `1e-16 * S / h` (h the distance to the line), far below the 1e-9 [`Wall::nearest_hit`]
+/// allows; nearer the line (a ray grazing the wall end on) no bound is claimed.
+fn far_from_line(view: &View, a: Vec2, b: Vec2) -> bool {
+    let (w, e) = (a - view.position, b - a);
+    let cross = w.cross(e);
+    let s = w.east.abs() + w.north.abs() + e.east.abs() + e.north.abs() + view.range;
+    cross * cross >= 1e-8 * e.dot(e) * s * s
+}
+
+/// The least number of bins of the pseudo-angle lookup table ([`ScanSensor::bins`]).
+const MIN_BINS: usize = 256;
+
 impl<'w> ScanSensor<'w> {
     /// A scan of `geometry` over `world` (a ray count outside [1, MAX_RAYS] is clamped).
     pub fn new(world: &'w World, geometry: ScanGeometry) -> Self {
         let geometry = clamped(geometry);
-        let offsets: Vec<_> = (0..geometry.rays as usize)
-            .map(|i| geometry.offset_sin_cos(i))
-            .collect();
-        let pseudo = offsets.iter().map(|&(s, c)| pseudo_angle(s, c)).collect();
         Self {
             world,
             geometry,
-            offsets,
-            pseudo,
+            fan: Fan::shared(geometry),
         }
     }
 
@@ -104,15 +229,78 @@ impl<'w> ScanSensor<'w> {
     /// Writes the scan from `position` with `heading` into `ranges` (one per ray; extra
     /// elements are left alone): the distance to the first wall along each ray, or infinity.
     /// Allocates nothing.
+    ///
+    /// Each wall is tested against the rays of the wedge it subtends, nearest wall first, so
+    /// that a ray which already met a wall nearer than the next one can be (see
+    /// [`Wall::nearest_hit`]) skips the test: the numbers testing every ray of every wedge
+    /// gives, with far fewer tests.
     pub fn scan_into(&self, position: Vec2, heading: Heading, ranges: &mut [f64]) {
-        let n = self.offsets.len().min(ranges.len());
+        let n = self.fan.offsets.len().min(ranges.len());
         let ranges = &mut ranges[..n];
         ranges.fill(f64::INFINITY);
         if !position.is_finite() || !heading.radians().is_finite() {
             return;
         }
-        let range = self.geometry.range_m;
-        let hsc = sin_cos(heading);
+        let view = View {
+            position,
+            hsc: sin_cos(heading),
+            range: self.geometry.range_m,
+        };
+        let mut walls = [Wall::default(); NEAREST_MAX];
+        let mut order = [0u64; NEAREST_MAX];
+        let mut count = 0;
+        let mut candidates = self.world.candidates_within(position, view.range);
+        for (_, o) in candidates.by_ref() {
+            let wall = Wall::new(&view, o.a, o.b);
+            if wall.nearest_hit >= view.range {
+                continue;
+            }
+            walls[count] = wall;
+            order[count] = wall.order(count);
+            count += 1;
+            if count == NEAREST_MAX {
+                break;
+            }
+        }
+        // Ties in the index's order: a hit at t = 0 may be -0 or +0, and the first one met is
+        // kept.
+        let order = &mut order[..count];
+        order.sort_unstable();
+        for &key in order.iter() {
+            let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
+            self.test_wedge(&view, &walls[k], ranges);
+        }
+        // A crowded map: the rest in the index's order (the walls the aircraft is on among
+        // them came after those among the first in that order too).
+        for (_, o) in candidates {
+            let wall = Wall::new(&view, o.a, o.b);
+            if wall.nearest_hit < view.range {
+                self.test_wedge(&view, &wall, ranges);
+            }
+        }
+    }
+
+    /// Tests the rays of the wedge `wall` subtends (all of them if the aircraft is on it).
+    fn test_wedge(&self, view: &View, wall: &Wall, ranges: &mut [f64]) {
+        let n = ranges.len();
+        let hsc = view.hsc;
+        let hit = Hit::new(view, wall);
+        let mut test = |lo: usize, hi: usize| {
+            let hi = hi.min(n);
+            if lo >= hi {
+                return;
+            }
+            for (r, &offset) in ranges[lo..hi].iter_mut().zip(&self.fan.offsets[lo..hi]) {
+                if *r > wall.nearest_hit {
+                    hit.test(ray_direction(hsc, offset), r);
+                }
+            }
+        };
+        if wall.distance < 1e-9 {
+            test(0, n);
+            return;
+        }
+        let (ra, rb) = (hit.w, wall.b - view.position);
         // Body frame: right = (cos h, -sin h), forward = (sin h, cos h) in (east, north).
         let to_body = |v: Vec2| {
             (
@@ -120,53 +308,112 @@ impl<'w> ScanSensor<'w> {
                 v.east * hsc.0 + v.north * hsc.1,
             )
         };
-        for (_, o) in self.world.candidates_within(position, range) {
-            let (ra, rb) = (o.a - position, o.b - position);
-            let mut test = |lo: usize, hi: usize| {
-                for (i, r) in ranges.iter_mut().enumerate().take(hi.min(n)).skip(lo) {
-                    let d = direction(hsc, &self.offsets, i);
-                    if let Some(t) = ray_segment_hit_along(o.a, o.b, position, d) {
-                        if t < range && t < *r {
-                            *r = t;
-                        }
-                    }
-                }
-            };
-            if point_segment_distance(position, o.a, o.b) < 1e-9 {
-                test(0, n);
-                continue;
-            }
-            // The wall subtends the wedge from its counter-clockwise-most end, w1, clockwise to
-            // w2 (less than 180 deg: the wall does not pass through the aircraft).
-            let (w1, w2) = if ra.cross(rb) <= 0.0 {
-                (ra, rb)
-            } else {
-                (rb, ra)
-            };
-            let (p1, p2) = (
-                pseudo_angle(to_body(w1).0, to_body(w1).1),
-                pseudo_angle(to_body(w2).0, to_body(w2).1),
-            );
-            let back = Vec2::new(-hsc.0, -hsc.1);
-            let crosses_back = w1.cross(back) <= 0.0 && back.cross(w2) <= 0.0;
-            // Rays are in increasing pseudo-angle; one extra ray each side absorbs rounding.
-            let first_at_or_after = |p: f64| self.pseudo.partition_point(|&q| q < p);
-            let last_before_or_at = |p: f64| self.pseudo.partition_point(|&q| q <= p);
-            if crosses_back {
-                test(first_at_or_after(p1).saturating_sub(1), n);
-                test(0, last_before_or_at(p2) + 1);
-            } else {
-                test(
-                    first_at_or_after(p1).saturating_sub(1),
-                    last_before_or_at(p2) + 1,
-                );
-            }
+        // The wall subtends the wedge from its counter-clockwise-most end, w1, clockwise to
+        // w2 (less than 180 deg: the wall does not pass through the aircraft).
+        let (w1, w2) = if ra.cross(rb) <= 0.0 {
+            (ra, rb)
+        } else {
+            (rb, ra)
+        };
+        let (b1, b2) = (to_body(w1), to_body(w2));
+        let (p1, p2) = (pseudo_angle(b1.0, b1.1), pseudo_angle(b2.0, b2.1));
+        let back = Vec2::new(-hsc.0, -hsc.1);
+        let crosses_back = w1.cross(back) <= 0.0 && back.cross(w2) <= 0.0;
+        // Rays are in increasing pseudo-angle; one extra ray each side absorbs rounding.
+        let first = self.first_at_or_after(p1).saturating_sub(1);
+        let last = self.last_before_or_at(p2) + 1;
+        if crosses_back {
+            test(first, n);
+            test(0, last);
+        } else {
+            test(first, last);
         }
+    }
+
+    /// The first ray whose pseudo-angle is at least `p` (the number of rays below it).
+    fn first_at_or_after(&self, p: f64) -> usize {
+        let mut i = self.no_later_than(p);
+        while self.fan.pseudo.get(i).is_some_and(|&q| q < p) {
+            i += 1;
+        }
+        i
+    }
+
+    /// The number of rays whose pseudo-angle is at most `p`.
+    fn last_before_or_at(&self, p: f64) -> usize {
+        let mut i = self.no_later_than(p);
+        while self.fan.pseudo.get(i).is_some_and(|&q| q <= p) {
+            i += 1;
+        }
+        i
+    }
+
+    /// A number of rays, all of pseudo-angle below `p`: those below the edge of the bin before
+    /// `p`'s (whatever the rounding of `p`'s bin).
+    fn no_later_than(&self, p: f64) -> usize {
+        // Saturating: NaN gives bin 0.
+        let bin = ((p + 2.0) * self.fan.bin_scale) as usize;
+        usize::from(self.fan.bins[bin.saturating_sub(1).min(self.fan.bins.len() - 1)])
     }
 
     /// The angle of ray `i` from the heading.
     pub fn offset(&self, i: usize) -> Angle {
         self.geometry.offset(i)
+    }
+}
+
+/// One wall's ray test with what does not depend on the ray worked out once: the numbers
+/// [`ray_segment_hit_along`] gives, by the same operations (`tests/scan_reference.rs` checks
+/// them bit for bit).
+struct Hit {
+    a: Vec2,
+    b: Vec2,
+    position: Vec2,
+    range: f64,
+    /// From the aircraft to `a`.
+    w: Vec2,
+    /// From `a` to `b`.
+    e: Vec2,
+    /// `w x e`.
+    w_cross_e: f64,
+}
+
+impl Hit {
+    fn new(view: &View, wall: &Wall) -> Self {
+        let (w, e) = (wall.a - view.position, wall.b - wall.a);
+        Hit {
+            a: wall.a,
+            b: wall.b,
+            position: view.position,
+            range: view.range,
+            w,
+            e,
+            w_cross_e: w.cross(e),
+        }
+    }
+
+    /// Lowers `r` to the hit along the ray of unit direction `d`, if it is nearer and within
+    /// range.
+    #[inline]
+    fn test(&self, d: Vec2, r: &mut f64) {
+        let denom = d.cross(self.e);
+        if denom == 0.0 {
+            // Parallel: rare, left to the general test.
+            if let Some(t) = ray_segment_hit_along(self.a, self.b, self.position, d) {
+                if t < self.range && t < *r {
+                    *r = t;
+                }
+            }
+            return;
+        }
+        let t = self.w_cross_e / denom;
+        if !(t >= 0.0 && t < self.range && t < *r) {
+            return;
+        }
+        let s = self.w.cross(d) / denom;
+        if (0.0..=1.0).contains(&s) {
+            *r = t;
+        }
     }
 }
 
