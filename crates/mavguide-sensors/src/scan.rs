@@ -8,12 +8,93 @@ use mavguide_world::World;
 use std::sync::{Arc, Mutex, Weak};
 
 /// A scanning range sensor over one world.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct ScanSensor<'w> {
     world: &'w World,
     geometry: ScanGeometry,
     /// Its rays, shared with every other sensor of the same fan (see [`Fan::shared`]).
     fan: Arc<Fan>,
+    /// The walls near the aircraft at one of its last scans (boxed: a flight's sensor is
+    /// moved around whole; behind a lock, never contended, as a sensor may be shared).
+    kept: Mutex<Box<Kept>>,
+}
+
+impl Clone for ScanSensor<'_> {
+    /// The same sensor, keeping no walls yet.
+    fn clone(&self) -> Self {
+        Self {
+            world: self.world,
+            geometry: self.geometry,
+            fan: Arc::clone(&self.fan),
+            kept: Mutex::new(Box::new(Kept::new())),
+        }
+    }
+}
+
+/// The most walls [`Kept`] holds.
+const KEPT_MAX: usize = 64;
+
+/// How much further than the range [`Kept`] looks, metres; it serves while the aircraft is
+/// within half of it of where it looked from.
+const KEPT_MARGIN_M: f64 = 4.0;
+
+/// The walls within the range and a margin of a point: a flight's aircraft moves a few
+/// centimetres a step, so that its scans need not ask the index every step.
+#[derive(Clone, Debug)]
+struct Kept {
+    /// Where they were looked up from (NaN: never).
+    center: Vec2,
+    /// How many; more than [`KEPT_MAX`] when there were too many to keep.
+    count: usize,
+    /// Their ends, in the index's order.
+    walls: [(Vec2, Vec2); KEPT_MAX],
+}
+
+impl Kept {
+    fn new() -> Self {
+        Kept {
+            center: Vec2::new(f64::NAN, f64::NAN),
+            count: 0,
+            walls: [(Vec2::default(), Vec2::default()); KEPT_MAX],
+        }
+    }
+
+    /// True when every wall whose bounding box meets the square of half-side the range about
+    /// `p` is kept (or there were too many to keep).
+    fn covers(&self, p: Vec2) -> bool {
+        let d = p - self.center;
+        d.east.abs() <= KEPT_MARGIN_M / 2.0 && d.north.abs() <= KEPT_MARGIN_M / 2.0
+    }
+
+    fn look_up(&mut self, world: &World, p: Vec2, range: f64) {
+        self.center = Vec2::new(f64::NAN, f64::NAN);
+        self.count = 0;
+        for (_, o) in world.candidates_within(p, range + KEPT_MARGIN_M) {
+            if self.count == KEPT_MAX {
+                self.count = KEPT_MAX + 1;
+                break;
+            }
+            self.walls[self.count] = (o.a, o.b);
+            self.count += 1;
+        }
+        self.center = p;
+    }
+
+    /// The walls kept, unless there were too many.
+    fn walls(&self) -> Option<&[(Vec2, Vec2)]> {
+        self.walls.get(..self.count)
+    }
+}
+
+/// True when the bounding box of the wall `a`-`b` meets the box from `lo` to `hi` (edges
+/// included), as the world's index decides it.
+fn box_meets(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
+    let lower = |x: f64, y: f64| if x < y { x } else { y };
+    let upper = |x: f64, y: f64| if x > y { x } else { y };
+    lower(a.east, b.east) <= hi.east
+        && lower(a.north, b.north) <= hi.north
+        && upper(a.east, b.east) >= lo.east
+        && upper(a.north, b.north) >= lo.north
 }
 
 /// What the scan needs of its rays' directions, worked out once per field of view and ray
@@ -218,6 +299,7 @@ impl<'w> ScanSensor<'w> {
             world,
             geometry,
             fan: Fan::shared(geometry),
+            kept: Mutex::new(Box::new(Kept::new())),
         }
     }
 
@@ -246,12 +328,65 @@ impl<'w> ScanSensor<'w> {
             hsc: sin_cos(heading),
             range: self.geometry.range_m,
         };
+        if !self.scan_kept(&view, ranges) {
+            self.scan_looked_up(&view, ranges);
+        }
+    }
+
+    /// The scan from the walls kept near the aircraft (looked up again if it left them): the
+    /// index's candidates are those kept whose bounding box meets the square of half-side the
+    /// range about the aircraft, as the index's own query finds them. False, `ranges`
+    /// untouched, when they cannot give the looked-up scan's numbers for certain: too many
+    /// walls, or the aircraft on one (where the index's order decides between -0 and +0).
+    fn scan_kept(&self, view: &View, ranges: &mut [f64]) -> bool {
+        let (position, range) = (view.position, view.range);
+        if !(range.is_finite() && range >= 0.0) {
+            return false;
+        }
+        // A panic while it was held left the walls complete or not marked as covering.
+        let mut kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
+        if !kept.covers(position) {
+            kept.look_up(self.world, position, range);
+        }
+        let Some(near) = kept.walls() else {
+            return false;
+        };
+        let half = Vec2::new(range, range);
+        let (lo, hi) = (position - half, position + half);
         let mut walls = [Wall::default(); NEAREST_MAX];
         let mut order = [0u64; NEAREST_MAX];
         let mut count = 0;
-        let mut candidates = self.world.candidates_within(position, view.range);
+        for &(a, b) in near {
+            if !box_meets(a, b, lo, hi) {
+                continue;
+            }
+            let wall = Wall::new(view, a, b);
+            if wall.distance < ON_IT_ORDER_M || count == NEAREST_MAX {
+                return false;
+            }
+            if wall.nearest_hit < range {
+                walls[count] = wall;
+                order[count] = wall.order(count);
+                count += 1;
+            }
+        }
+        let order = &mut order[..count];
+        order.sort_unstable();
+        for &key in order.iter() {
+            let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
+            self.test_wedge(view, &walls[k], ranges);
+        }
+        true
+    }
+
+    /// The scan from the walls the index yields.
+    fn scan_looked_up(&self, view: &View, ranges: &mut [f64]) {
+        let mut walls = [Wall::default(); NEAREST_MAX];
+        let mut order = [0u64; NEAREST_MAX];
+        let mut count = 0;
+        let mut candidates = self.world.candidates_within(view.position, view.range);
         for (_, o) in candidates.by_ref() {
-            let wall = Wall::new(&view, o.a, o.b);
+            let wall = Wall::new(view, o.a, o.b);
             if wall.nearest_hit >= view.range {
                 continue;
             }
@@ -268,14 +403,14 @@ impl<'w> ScanSensor<'w> {
         order.sort_unstable();
         for &key in order.iter() {
             let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
-            self.test_wedge(&view, &walls[k], ranges);
+            self.test_wedge(view, &walls[k], ranges);
         }
         // A crowded map: the rest in the index's order (the walls the aircraft is on among
         // them came after those among the first in that order too).
         for (_, o) in candidates {
-            let wall = Wall::new(&view, o.a, o.b);
+            let wall = Wall::new(view, o.a, o.b);
             if wall.nearest_hit < view.range {
-                self.test_wedge(&view, &wall, ranges);
+                self.test_wedge(view, &wall, ranges);
             }
         }
     }
@@ -351,9 +486,9 @@ impl<'w> ScanSensor<'w> {
     /// A number of rays, all of pseudo-angle below `p`: those below the edge of the bin before
     /// `p`'s (whatever the rounding of `p`'s bin).
     fn no_later_than(&self, p: f64) -> usize {
-        // Saturating: NaN gives bin 0.
-        let bin = ((p + 2.0) * self.fan.bin_scale) as usize;
-        usize::from(self.fan.bins[bin.saturating_sub(1).min(self.fan.bins.len() - 1)])
+        // The bin before p's; NaN gives bin 0 (`as` saturates).
+        let before = ((p + 2.0) * self.fan.bin_scale - 1.0).max(0.0) as u32 as usize;
+        usize::from(self.fan.bins[before.min(self.fan.bins.len() - 1)])
     }
 
     /// The angle of ray `i` from the heading.

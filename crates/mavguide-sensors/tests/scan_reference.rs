@@ -245,3 +245,42 @@ fn the_scan_matches_the_reference_on_awkward_poses() {
         "the scans should hit walls often, got {hits}"
     );
 }
+
+/// Along flights' paths (steps of centimetres, turning), where the scan answers from the walls
+/// it kept near the aircraft, with jumps now and then, and in a crowded city (too many walls to
+/// keep or sort).
+#[test]
+fn the_scan_matches_the_reference_along_paths() {
+    let mut rng = Lcg(13);
+    for world in [
+        blocks(11, 20.0, 40.0, None),
+        blocks(8, 20.0, 40.0, Some(0.7)),
+    ] {
+        let mut hits = 0;
+        for geometry in geometries() {
+            let sensor = ScanSensor::new(&world, geometry);
+            let mut ranges = vec![0.0; geometry.rays as usize];
+            let mut p = Vec2::new(rng.next() * 400.0, rng.next() * 400.0);
+            let mut h = rng.next() * 6.3;
+            for k in 0..4000 {
+                if k % 700 == 0 {
+                    p = Vec2::new(rng.next() * 400.0, rng.next() * 400.0);
+                }
+                h += (rng.next() - 0.5) * 0.2;
+                let step = 0.05 + rng.next() * 0.25;
+                p = Vec2::new(p.east + step * h.sin(), p.north + step * h.cos());
+                hits += check(
+                    &world,
+                    &sensor,
+                    (p, Heading::from_radians(h)),
+                    &mut ranges,
+                    false,
+                );
+            }
+        }
+        assert!(
+            hits > 100_000,
+            "the scans should hit walls often, got {hits}"
+        );
+    }
+}
