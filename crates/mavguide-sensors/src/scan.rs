@@ -1,6 +1,10 @@
 //! The scanning range sensor: for each wall near the aircraft, only the rays whose direction
-//! falls inside the angle the wall subtends are tested, found by binary search over the rays'
-//! pseudo-angles; the test itself is the exact ray-segment intersection.
+//! falls inside the angle the wall subtends are tested, found from the rays' pseudo-angles by a
+//! lookup table; the walls are tested nearest first, and a ray that already met a wall nearer
+//! than the next one can be is not tested against it; the test itself is the exact ray-segment
+//! intersection. The walls near the aircraft are kept between scans while it moves little.
+//! Every answer is the one testing every ray of every wall's wedge gives, bit for bit
+//! (`tests/scan_reference.rs`).
 
 use mavguide_core::geometry::{point_segment_distance, ray_segment_hit_along};
 use mavguide_core::{ray_direction, Angle, Heading, ScanGeometry, Vec2};
