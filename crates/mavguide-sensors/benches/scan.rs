@@ -1,6 +1,6 @@
 //! The scan sensor's cost per scan in the city of blocks the Python vector environment's bench
-//! flies (`python/bench/vector_env.py`: 11 x 11 buildings 20 m square at a 40 m pitch), from
-//! poses spread over its streets and buildings alike, with the default scan (49 rays over
+//! flies (`python/bench/vector_env.py`: 11 x 11 buildings 20 m square at a 40 m pitch), along
+//! paths like flights' (through its streets and buildings alike), with the default scan (49 rays over
 //! 240 deg, 30 m). Prints nanoseconds per scan and a checksum of the ranges; run it under
 //! callgrind for instructions per scan:
 //!
@@ -51,10 +51,17 @@ fn main() {
         s ^= s << 17;
         (s >> 11) as f64 / (1u64 << 53) as f64
     };
+    // Flights' paths: 0.15 m steps (15 m/s, 10 ms), turning, a new start every 500 steps.
+    let (mut p, mut h) = (Vec2::default(), 0.0);
     let poses: Vec<(Vec2, Heading)> = (0..4096)
-        .map(|_| {
-            let p = Vec2::new(u() * 440.0 - 10.0, u() * 440.0 - 10.0);
-            (p, Heading::from_radians(u() * std::f64::consts::TAU))
+        .map(|k| {
+            if k % 500 == 0 {
+                p = Vec2::new(u() * 440.0 - 10.0, u() * 440.0 - 10.0);
+                h = u() * std::f64::consts::TAU;
+            }
+            h += (u() - 0.5) * 0.1;
+            p = Vec2::new(p.east + 0.15 * h.sin(), p.north + 0.15 * h.cos());
+            (p, Heading::from_radians(h))
         })
         .collect();
     let mut ranges = vec![0.0; usize::from(DEFAULT_SCAN.rays)];

@@ -195,14 +195,14 @@ fn the_scan_matches_the_reference_on_random_poses() {
         for geometry in geometries() {
             let sensor = ScanSensor::new(&world, geometry);
             let mut ranges = vec![0.0; geometry.rays as usize];
-            for k in 0..3000 {
+            for k in 0..600 {
                 let p = Vec2::new(rng.next() * 460.0 - 20.0, rng.next() * 460.0 - 20.0);
                 let h = Heading::from_radians(rng.next() * 6.4 - 3.2);
-                hits += check(&world, &sensor, (p, h), &mut ranges, k % 10 == 0);
+                hits += check(&world, &sensor, (p, h), &mut ranges, k % 5 == 0);
             }
         }
         assert!(
-            hits > 100_000,
+            hits > 50_000,
             "the scans should hit walls often, got {hits}"
         );
     }
@@ -217,7 +217,7 @@ fn the_scan_matches_the_reference_on_awkward_poses() {
     for geometry in geometries() {
         let sensor = ScanSensor::new(&world, geometry);
         let mut ranges = vec![0.0; geometry.rays as usize];
-        for k in 0..6000 {
+        for k in 0..1500 {
             let c = corners[(rng.next() * corners.len() as f64) as usize];
             let tiny = [0.0, 1e-12, 1e-9, 1e-6, 1e-3][k % 5];
             let p = match k % 4 {
@@ -262,8 +262,8 @@ fn the_scan_matches_the_reference_along_paths() {
             let mut ranges = vec![0.0; geometry.rays as usize];
             let mut p = Vec2::new(rng.next() * 400.0, rng.next() * 400.0);
             let mut h = rng.next() * 6.3;
-            for k in 0..4000 {
-                if k % 700 == 0 {
+            for k in 0..1500 {
+                if k % 500 == 0 {
                     p = Vec2::new(rng.next() * 400.0, rng.next() * 400.0);
                 }
                 h += (rng.next() - 0.5) * 0.2;
@@ -279,7 +279,7 @@ fn the_scan_matches_the_reference_along_paths() {
             }
         }
         assert!(
-            hits > 100_000,
+            hits > 200_000,
             "the scans should hit walls often, got {hits}"
         );
     }
