@@ -9,14 +9,14 @@
 use mavguide_core::geometry::{point_segment_distance, ray_segment_hit_along};
 use mavguide_core::{ray_direction, Angle, Heading, ScanGeometry, Vec2};
 use mavguide_world::World;
-use std::sync::{Arc, Mutex, Weak};
+use std::sync::{Arc, Mutex};
 
 /// A scanning range sensor over one world.
 #[derive(Debug)]
 pub struct ScanSensor<'w> {
     world: &'w World,
     geometry: ScanGeometry,
-    /// Its rays, shared with every other sensor of the same fan (see [`Fan::shared`]).
+    /// Its rays' tables, shared by its clones.
     fan: Arc<Fan>,
     /// The walls near the aircraft at one of its last scans (boxed: a flight's sensor is
     /// moved around whole; behind a lock, never contended, as a sensor may be shared).
@@ -105,8 +105,6 @@ fn box_meets(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
 /// count.
 #[derive(Debug)]
 struct Fan {
-    /// The field of view's bits and the ray count it was built for.
-    key: (u64, u16),
     /// (sin, cos) of each ray's offset from the heading.
     offsets: Vec<(f64, f64)>,
     /// Each ray's pseudo-angle from the heading (see [`pseudo_angle`]), increasing with the ray
@@ -119,26 +117,8 @@ struct Fan {
     bin_scale: f64,
 }
 
-/// The fans in use, so that N flights with the same scan (the vector environment's) read one
-/// copy of its tables from the cache instead of N.
-static FANS: Mutex<Vec<Weak<Fan>>> = Mutex::new(Vec::new());
-
 impl Fan {
-    /// The fan of `geometry` (clamped): one in use if there is one, else a new one.
-    fn shared(geometry: ScanGeometry) -> Arc<Fan> {
-        let key = (geometry.fov.radians().to_bits(), geometry.rays);
-        // The tables are rebuilt the same from the key: a poisoned lock holds nothing wrong.
-        let mut fans = FANS.lock().unwrap_or_else(|e| e.into_inner());
-        fans.retain(|f| f.strong_count() > 0);
-        if let Some(fan) = fans.iter().filter_map(Weak::upgrade).find(|f| f.key == key) {
-            return fan;
-        }
-        let fan = Arc::new(Fan::new(geometry, key));
-        fans.push(Arc::downgrade(&fan));
-        fan
-    }
-
-    fn new(geometry: ScanGeometry, key: (u64, u16)) -> Fan {
+    fn new(geometry: ScanGeometry) -> Fan {
         let offsets: Vec<_> = (0..geometry.rays as usize)
             .map(|i| geometry.offset_sin_cos(i))
             .collect();
@@ -153,7 +133,6 @@ impl Fan {
             })
             .collect();
         Fan {
-            key,
             offsets,
             pseudo,
             bins,
@@ -302,7 +281,7 @@ impl<'w> ScanSensor<'w> {
         Self {
             world,
             geometry,
-            fan: Fan::shared(geometry),
+            fan: Arc::new(Fan::new(geometry)),
             kept: Mutex::new(Box::new(Kept::new())),
         }
     }
