@@ -1,21 +1,144 @@
 //! The scanning range sensor: for each wall near the aircraft, only the rays whose direction
-//! falls inside the angle the wall subtends are tested, found by binary search over the rays'
-//! pseudo-angles; the test itself is the exact ray-segment intersection.
+//! falls inside the angle the wall subtends are tested, found from the rays' pseudo-angles by a
+//! lookup table; the walls are tested nearest first, and a ray that already met a wall nearer
+//! than the next one can be is not tested against it; the test itself is the exact ray-segment
+//! intersection. The walls near the aircraft are kept between scans while it moves little.
+//! Every answer is the one testing every ray of every wall's wedge gives, bit for bit
+//! (`tests/scan_reference.rs`).
 
 use mavguide_core::geometry::{point_segment_distance, ray_segment_hit_along};
 use mavguide_core::{ray_direction, Angle, Heading, ScanGeometry, Vec2};
 use mavguide_world::World;
+use std::sync::{Arc, Mutex};
 
 /// A scanning range sensor over one world.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct ScanSensor<'w> {
     world: &'w World,
     geometry: ScanGeometry,
+    /// Its rays' tables, shared by its clones.
+    fan: Arc<Fan>,
+    /// The walls near the aircraft at one of its last scans (boxed: a flight's sensor is
+    /// moved around whole; behind a lock, never contended, as a sensor may be shared).
+    kept: Mutex<Box<Kept>>,
+}
+
+impl Clone for ScanSensor<'_> {
+    /// The same sensor, keeping no walls yet.
+    fn clone(&self) -> Self {
+        Self {
+            world: self.world,
+            geometry: self.geometry,
+            fan: Arc::clone(&self.fan),
+            kept: Mutex::new(Box::new(Kept::new())),
+        }
+    }
+}
+
+/// The most walls [`Kept`] holds.
+const KEPT_MAX: usize = 64;
+
+/// How much further than the range [`Kept`] looks, metres; it serves while the aircraft is
+/// within half of it of where it looked from.
+const KEPT_MARGIN_M: f64 = 4.0;
+
+/// The walls within the range and a margin of a point: a flight's aircraft moves a few
+/// centimetres a step, so that its scans need not ask the index every step.
+#[derive(Clone, Debug)]
+struct Kept {
+    /// Where they were looked up from (NaN: never).
+    center: Vec2,
+    /// How many; more than [`KEPT_MAX`] when there were too many to keep.
+    count: usize,
+    /// Their ends, in the index's order.
+    walls: [(Vec2, Vec2); KEPT_MAX],
+}
+
+impl Kept {
+    fn new() -> Self {
+        Kept {
+            center: Vec2::new(f64::NAN, f64::NAN),
+            count: 0,
+            walls: [(Vec2::default(), Vec2::default()); KEPT_MAX],
+        }
+    }
+
+    /// True when every wall whose bounding box meets the square of half-side the range about
+    /// `p` is kept (or there were too many to keep).
+    fn covers(&self, p: Vec2) -> bool {
+        let d = p - self.center;
+        d.east.abs() <= KEPT_MARGIN_M / 2.0 && d.north.abs() <= KEPT_MARGIN_M / 2.0
+    }
+
+    fn look_up(&mut self, world: &World, p: Vec2, range: f64) {
+        self.center = Vec2::new(f64::NAN, f64::NAN);
+        self.count = 0;
+        for (_, o) in world.candidates_within(p, range + KEPT_MARGIN_M) {
+            if self.count == KEPT_MAX {
+                self.count = KEPT_MAX + 1;
+                break;
+            }
+            self.walls[self.count] = (o.a, o.b);
+            self.count += 1;
+        }
+        self.center = p;
+    }
+
+    /// The walls kept, unless there were too many.
+    fn walls(&self) -> Option<&[(Vec2, Vec2)]> {
+        self.walls.get(..self.count)
+    }
+}
+
+/// True when the bounding box of the wall `a`-`b` meets the box from `lo` to `hi` (edges
+/// included), as the world's index decides it.
+fn box_meets(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
+    let lower = |x: f64, y: f64| if x < y { x } else { y };
+    let upper = |x: f64, y: f64| if x > y { x } else { y };
+    lower(a.east, b.east) <= hi.east
+        && lower(a.north, b.north) <= hi.north
+        && upper(a.east, b.east) >= lo.east
+        && upper(a.north, b.north) >= lo.north
+}
+
+/// What the scan needs of its rays' directions, worked out once per field of view and ray
+/// count.
+#[derive(Debug)]
+struct Fan {
     /// (sin, cos) of each ray's offset from the heading.
     offsets: Vec<(f64, f64)>,
     /// Each ray's pseudo-angle from the heading (see [`pseudo_angle`]), increasing with the ray
     /// index.
     pseudo: Vec<f64>,
+    /// A lookup table over pseudo-angles in [-2, 2], which finds a wedge's rays without a
+    /// binary search: `bins[b]` is the number of rays below the edge `-2 + b / bin_scale`.
+    bins: Vec<u16>,
+    /// Bins per unit of pseudo-angle, a power of two.
+    bin_scale: f64,
+}
+
+impl Fan {
+    fn new(geometry: ScanGeometry) -> Fan {
+        let offsets: Vec<_> = (0..geometry.rays as usize)
+            .map(|i| geometry.offset_sin_cos(i))
+            .collect();
+        let pseudo: Vec<f64> = offsets.iter().map(|&(s, c)| pseudo_angle(s, c)).collect();
+        // A power of two, so that the bins' edges are exact.
+        let bins = (4 * offsets.len()).next_power_of_two().max(MIN_BINS);
+        let bin_scale = bins as f64 / 4.0;
+        let bins = (0..=bins)
+            .map(|b| {
+                let edge = -2.0 + b as f64 / bin_scale;
+                pseudo.partition_point(|&q| q < edge) as u16
+            })
+            .collect();
+        Fan {
+            offsets,
+            pseudo,
+            bins,
+            bin_scale,
+        }
+    }
 }
 
 /// A number that grows monotonically with the clockwise angle of the body-frame direction
@@ -80,19 +203,86 @@ fn sin_cos(h: Heading) -> (f64, f64) {
     (r.sin(), r.cos())
 }
 
+/// The most walls [`ScanSensor::scan_into`] sorts on the stack (a power of two); the rest of
+/// a crowded map's are tested after them, unsorted.
+const NEAREST_MAX: usize = 32;
+
+/// Below this distance, metres, walls are sorted as if the aircraft were on them.
+const ON_IT_ORDER_M: f64 = 1e-6;
+
+/// Where one scan looks from.
+struct View {
+    position: Vec2,
+    /// (sin, cos) of the heading.
+    hsc: (f64, f64),
+    range: f64,
+}
+
+/// A wall near the aircraft, as the scan tests it.
+#[derive(Clone, Copy, Default)]
+struct Wall {
+    a: Vec2,
+    b: Vec2,
+    /// Its distance from the aircraft, metres.
+    distance: f64,
+    /// No ray's hit on this wall, as `ray_segment_hit_along` computes it, is less than this
+    /// (minus infinity when the aircraft is so close to the wall's line that rounding could
+    /// bring a grazing ray's hit much nearer than the wall).
+    nearest_hit: f64,
+}
+
+impl Wall {
+    fn new(view: &View, a: Vec2, b: Vec2) -> Self {
+        let distance = point_segment_distance(view.position, a, b);
+        Wall {
+            a,
+            b,
+            distance,
+            nearest_hit: if far_from_line(view, a, b) {
+                distance * (1.0 - 1e-9) - 1e-9
+            } else {
+                f64::NEG_INFINITY
+            },
+        }
+    }
+
+    /// Where the `k`th wall met goes in the order walls are tested: by distance (never
+    /// negative, so its bits sort as integers; the lowest bits, far below a micrometre, give
+    /// way to `k`), the walls the aircraft is on (distance 0 here) first, in the order met.
+    fn order(&self, k: usize) -> u64 {
+        let d = if self.distance < ON_IT_ORDER_M {
+            0.0
+        } else {
+            self.distance
+        };
+        (d.to_bits() & !(NEAREST_MAX as u64 - 1)) | k as u64
+    }
+}
+
+/// True when the aircraft is at least 1e-4 of `S` from the line of the wall `a`-`b`, where `S`
+/// bounds the distances involved (the wall's length, the aircraft's to `a`, the range). Then a
+/// ray's hit, the ratio of two cross products, is computed to a relative error of some
+/// `1e-16 * S / h` (h the distance to the line), far below the 1e-9 [`Wall::nearest_hit`]
+/// allows; nearer the line (a ray grazing the wall end on) no bound is claimed.
+fn far_from_line(view: &View, a: Vec2, b: Vec2) -> bool {
+    let (w, e) = (a - view.position, b - a);
+    let cross = w.cross(e);
+    let s = w.east.abs() + w.north.abs() + e.east.abs() + e.north.abs() + view.range;
+    cross * cross >= 1e-8 * e.dot(e) * s * s
+}
+
+/// The least number of bins of the pseudo-angle lookup table ([`ScanSensor::bins`]).
+const MIN_BINS: usize = 256;
+
 impl<'w> ScanSensor<'w> {
     /// A scan of `geometry` over `world` (a ray count outside [1, MAX_RAYS] is clamped).
     pub fn new(world: &'w World, geometry: ScanGeometry) -> Self {
         let geometry = clamped(geometry);
-        let offsets: Vec<_> = (0..geometry.rays as usize)
-            .map(|i| geometry.offset_sin_cos(i))
-            .collect();
-        let pseudo = offsets.iter().map(|&(s, c)| pseudo_angle(s, c)).collect();
         Self {
             world,
             geometry,
-            offsets,
-            pseudo,
+            fan: Arc::new(Fan::new(geometry)),
+            kept: Mutex::new(Box::new(Kept::new())),
         }
     }
 
@@ -104,15 +294,131 @@ impl<'w> ScanSensor<'w> {
     /// Writes the scan from `position` with `heading` into `ranges` (one per ray; extra
     /// elements are left alone): the distance to the first wall along each ray, or infinity.
     /// Allocates nothing.
+    ///
+    /// Each wall is tested against the rays of the wedge it subtends, nearest wall first, so
+    /// that a ray which already met a wall nearer than the next one can be (see
+    /// [`Wall::nearest_hit`]) skips the test: the numbers testing every ray of every wedge
+    /// gives, with far fewer tests.
     pub fn scan_into(&self, position: Vec2, heading: Heading, ranges: &mut [f64]) {
-        let n = self.offsets.len().min(ranges.len());
+        let n = self.fan.offsets.len().min(ranges.len());
         let ranges = &mut ranges[..n];
         ranges.fill(f64::INFINITY);
         if !position.is_finite() || !heading.radians().is_finite() {
             return;
         }
-        let range = self.geometry.range_m;
-        let hsc = sin_cos(heading);
+        let view = View {
+            position,
+            hsc: sin_cos(heading),
+            range: self.geometry.range_m,
+        };
+        if !self.scan_kept(&view, ranges) {
+            self.scan_looked_up(&view, ranges);
+        }
+    }
+
+    /// The scan from the walls kept near the aircraft (looked up again if it left them): the
+    /// index's candidates are those kept whose bounding box meets the square of half-side the
+    /// range about the aircraft, as the index's own query finds them. False, `ranges`
+    /// untouched, when they cannot give the looked-up scan's numbers for certain: too many
+    /// walls, or the aircraft on one (where the index's order decides between -0 and +0).
+    fn scan_kept(&self, view: &View, ranges: &mut [f64]) -> bool {
+        let (position, range) = (view.position, view.range);
+        if !(range.is_finite() && range >= 0.0) {
+            return false;
+        }
+        // A panic while it was held left the walls complete or not marked as covering.
+        let mut kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
+        if !kept.covers(position) {
+            kept.look_up(self.world, position, range);
+        }
+        let Some(near) = kept.walls() else {
+            return false;
+        };
+        let half = Vec2::new(range, range);
+        let (lo, hi) = (position - half, position + half);
+        let mut walls = [Wall::default(); NEAREST_MAX];
+        let mut order = [0u64; NEAREST_MAX];
+        let mut count = 0;
+        for &(a, b) in near {
+            if !box_meets(a, b, lo, hi) {
+                continue;
+            }
+            let wall = Wall::new(view, a, b);
+            if wall.distance < ON_IT_ORDER_M || count == NEAREST_MAX {
+                return false;
+            }
+            if wall.nearest_hit < range {
+                walls[count] = wall;
+                order[count] = wall.order(count);
+                count += 1;
+            }
+        }
+        let order = &mut order[..count];
+        order.sort_unstable();
+        for &key in order.iter() {
+            let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
+            self.test_wedge(view, &walls[k], ranges);
+        }
+        true
+    }
+
+    /// The scan from the walls the index yields.
+    fn scan_looked_up(&self, view: &View, ranges: &mut [f64]) {
+        let mut walls = [Wall::default(); NEAREST_MAX];
+        let mut order = [0u64; NEAREST_MAX];
+        let mut count = 0;
+        let mut candidates = self.world.candidates_within(view.position, view.range);
+        for (_, o) in candidates.by_ref() {
+            let wall = Wall::new(view, o.a, o.b);
+            if wall.nearest_hit >= view.range {
+                continue;
+            }
+            walls[count] = wall;
+            order[count] = wall.order(count);
+            count += 1;
+            if count == NEAREST_MAX {
+                break;
+            }
+        }
+        // Ties in the index's order: a hit at t = 0 may be -0 or +0, and the first one met is
+        // kept.
+        let order = &mut order[..count];
+        order.sort_unstable();
+        for &key in order.iter() {
+            let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
+            self.test_wedge(view, &walls[k], ranges);
+        }
+        // A crowded map: the rest in the index's order (the walls the aircraft is on among
+        // them came after those among the first in that order too).
+        for (_, o) in candidates {
+            let wall = Wall::new(view, o.a, o.b);
+            if wall.nearest_hit < view.range {
+                self.test_wedge(view, &wall, ranges);
+            }
+        }
+    }
+
+    /// Tests the rays of the wedge `wall` subtends (all of them if the aircraft is on it).
+    fn test_wedge(&self, view: &View, wall: &Wall, ranges: &mut [f64]) {
+        let n = ranges.len();
+        let hsc = view.hsc;
+        let hit = Hit::new(view, wall);
+        let mut test = |lo: usize, hi: usize| {
+            let hi = hi.min(n);
+            if lo >= hi {
+                return;
+            }
+            for (r, &offset) in ranges[lo..hi].iter_mut().zip(&self.fan.offsets[lo..hi]) {
+                if *r > wall.nearest_hit {
+                    hit.test(ray_direction(hsc, offset), r);
+                }
+            }
+        };
+        if wall.distance < 1e-9 {
+            test(0, n);
+            return;
+        }
+        let (ra, rb) = (hit.w, wall.b - view.position);
         // Body frame: right = (cos h, -sin h), forward = (sin h, cos h) in (east, north).
         let to_body = |v: Vec2| {
             (
@@ -120,53 +426,112 @@ impl<'w> ScanSensor<'w> {
                 v.east * hsc.0 + v.north * hsc.1,
             )
         };
-        for (_, o) in self.world.candidates_within(position, range) {
-            let (ra, rb) = (o.a - position, o.b - position);
-            let mut test = |lo: usize, hi: usize| {
-                for (i, r) in ranges.iter_mut().enumerate().take(hi.min(n)).skip(lo) {
-                    let d = direction(hsc, &self.offsets, i);
-                    if let Some(t) = ray_segment_hit_along(o.a, o.b, position, d) {
-                        if t < range && t < *r {
-                            *r = t;
-                        }
-                    }
-                }
-            };
-            if point_segment_distance(position, o.a, o.b) < 1e-9 {
-                test(0, n);
-                continue;
-            }
-            // The wall subtends the wedge from its counter-clockwise-most end, w1, clockwise to
-            // w2 (less than 180 deg: the wall does not pass through the aircraft).
-            let (w1, w2) = if ra.cross(rb) <= 0.0 {
-                (ra, rb)
-            } else {
-                (rb, ra)
-            };
-            let (p1, p2) = (
-                pseudo_angle(to_body(w1).0, to_body(w1).1),
-                pseudo_angle(to_body(w2).0, to_body(w2).1),
-            );
-            let back = Vec2::new(-hsc.0, -hsc.1);
-            let crosses_back = w1.cross(back) <= 0.0 && back.cross(w2) <= 0.0;
-            // Rays are in increasing pseudo-angle; one extra ray each side absorbs rounding.
-            let first_at_or_after = |p: f64| self.pseudo.partition_point(|&q| q < p);
-            let last_before_or_at = |p: f64| self.pseudo.partition_point(|&q| q <= p);
-            if crosses_back {
-                test(first_at_or_after(p1).saturating_sub(1), n);
-                test(0, last_before_or_at(p2) + 1);
-            } else {
-                test(
-                    first_at_or_after(p1).saturating_sub(1),
-                    last_before_or_at(p2) + 1,
-                );
-            }
+        // The wall subtends the wedge from its counter-clockwise-most end, w1, clockwise to
+        // w2 (less than 180 deg: the wall does not pass through the aircraft).
+        let (w1, w2) = if ra.cross(rb) <= 0.0 {
+            (ra, rb)
+        } else {
+            (rb, ra)
+        };
+        let (b1, b2) = (to_body(w1), to_body(w2));
+        let (p1, p2) = (pseudo_angle(b1.0, b1.1), pseudo_angle(b2.0, b2.1));
+        let back = Vec2::new(-hsc.0, -hsc.1);
+        let crosses_back = w1.cross(back) <= 0.0 && back.cross(w2) <= 0.0;
+        // Rays are in increasing pseudo-angle; one extra ray each side absorbs rounding.
+        let first = self.first_at_or_after(p1).saturating_sub(1);
+        let last = self.last_before_or_at(p2) + 1;
+        if crosses_back {
+            test(first, n);
+            test(0, last);
+        } else {
+            test(first, last);
         }
+    }
+
+    /// The first ray whose pseudo-angle is at least `p` (the number of rays below it).
+    fn first_at_or_after(&self, p: f64) -> usize {
+        let mut i = self.no_later_than(p);
+        while self.fan.pseudo.get(i).is_some_and(|&q| q < p) {
+            i += 1;
+        }
+        i
+    }
+
+    /// The number of rays whose pseudo-angle is at most `p`.
+    fn last_before_or_at(&self, p: f64) -> usize {
+        let mut i = self.no_later_than(p);
+        while self.fan.pseudo.get(i).is_some_and(|&q| q <= p) {
+            i += 1;
+        }
+        i
+    }
+
+    /// A number of rays, all of pseudo-angle below `p`: those below the edge of the bin before
+    /// `p`'s (whatever the rounding of `p`'s bin).
+    fn no_later_than(&self, p: f64) -> usize {
+        // The bin before p's; NaN gives bin 0 (`as` saturates).
+        let before = ((p + 2.0) * self.fan.bin_scale - 1.0).max(0.0) as u32 as usize;
+        usize::from(self.fan.bins[before.min(self.fan.bins.len() - 1)])
     }
 
     /// The angle of ray `i` from the heading.
     pub fn offset(&self, i: usize) -> Angle {
         self.geometry.offset(i)
+    }
+}
+
+/// One wall's ray test with what does not depend on the ray worked out once: the numbers
+/// [`ray_segment_hit_along`] gives, by the same operations (`tests/scan_reference.rs` checks
+/// them bit for bit).
+struct Hit {
+    a: Vec2,
+    b: Vec2,
+    position: Vec2,
+    range: f64,
+    /// From the aircraft to `a`.
+    w: Vec2,
+    /// From `a` to `b`.
+    e: Vec2,
+    /// `w x e`.
+    w_cross_e: f64,
+}
+
+impl Hit {
+    fn new(view: &View, wall: &Wall) -> Self {
+        let (w, e) = (wall.a - view.position, wall.b - wall.a);
+        Hit {
+            a: wall.a,
+            b: wall.b,
+            position: view.position,
+            range: view.range,
+            w,
+            e,
+            w_cross_e: w.cross(e),
+        }
+    }
+
+    /// Lowers `r` to the hit along the ray of unit direction `d`, if it is nearer and within
+    /// range.
+    #[inline]
+    fn test(&self, d: Vec2, r: &mut f64) {
+        let denom = d.cross(self.e);
+        if denom == 0.0 {
+            // Parallel: rare, left to the general test.
+            if let Some(t) = ray_segment_hit_along(self.a, self.b, self.position, d) {
+                if t < self.range && t < *r {
+                    *r = t;
+                }
+            }
+            return;
+        }
+        let t = self.w_cross_e / denom;
+        if !(t >= 0.0 && t < self.range && t < *r) {
+            return;
+        }
+        let s = self.w.cross(d) / denom;
+        if (0.0..=1.0).contains(&s) {
+            *r = t;
+        }
     }
 }
 
