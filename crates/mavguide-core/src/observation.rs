@@ -20,9 +20,14 @@ pub enum SensorModel {
 impl SensorModel {
     /// Distance from `pos` to the wall, metres, as this model measures it.
     pub fn distance(self, obstacle: &Obstacle, pos: Vec2) -> f64 {
+        self.segment_distance(obstacle.a, obstacle.b, pos)
+    }
+
+    /// Distance from `pos` to the wall from `a` to `b`, metres, as this model measures it.
+    pub fn segment_distance(self, a: Vec2, b: Vec2, pos: Vec2) -> f64 {
         match self {
-            SensorModel::Thesis => geometry::five_point_distance(obstacle.a, obstacle.b, pos),
-            SensorModel::Exact => geometry::point_segment_distance(pos, obstacle.a, obstacle.b),
+            SensorModel::Thesis => geometry::five_point_distance(a, b, pos),
+            SensorModel::Exact => geometry::point_segment_distance(pos, a, b),
         }
     }
 

@@ -204,8 +204,9 @@ const NEAR_MAX: usize = 32;
 pub enum Sensors<'w> {
     /// The thesis's two rays, with the walls around the aircraft kept between steps.
     Rays(RangeSensors<'w>, Box<NearbyWalls>),
-    /// A scan, with the buffer its returns are written to.
-    Scan(ScanSensor<'w>, Vec<f64>),
+    /// A scan, with the buffer its returns are written to and the walls around the aircraft
+    /// kept between steps.
+    Scan(ScanSensor<'w>, Vec<f64>, Box<NearbyWalls>),
 }
 
 impl<'w> Sensors<'w> {
@@ -220,7 +221,11 @@ impl<'w> Sensors<'w> {
             SensorConfig::Scan(geometry) => {
                 let sensor = ScanSensor::new(world, *geometry);
                 let rays = sensor.geometry().rays as usize;
-                Sensors::Scan(sensor, vec![f64::INFINITY; rays])
+                Sensors::Scan(
+                    sensor,
+                    vec![f64::INFINITY; rays],
+                    Box::new(NearbyWalls::for_flight()),
+                )
             }
         }
     }
@@ -231,8 +236,8 @@ impl<'w> Sensors<'w> {
             Sensors::Rays(r, nearby) => {
                 Sensing::Rays(r.observe_near(nearby, position, heading, target))
             }
-            Sensors::Scan(s, buf) => {
-                s.scan_into(position, heading, buf);
+            Sensors::Scan(s, buf, nearby) => {
+                s.scan_into_near(nearby, position, heading, buf);
                 Sensing::Scan(Scan {
                     geometry: s.geometry(),
                     ranges_m: buf,

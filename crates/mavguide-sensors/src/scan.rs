@@ -2,103 +2,23 @@
 //! falls inside the angle the wall subtends are tested, found from the rays' pseudo-angles by a
 //! lookup table; the walls are tested nearest first, and a ray that already met a wall nearer
 //! than the next one can be is not tested against it; the test itself is the exact ray-segment
-//! intersection. The walls near the aircraft are kept between scans while it moves little.
+//! intersection. A flight's scans find the walls near the aircraft through a caller-owned
+//! [`NearbyWalls`], which walks the world's index only every few steps.
 //! Every answer is the one testing every ray of every wall's wedge gives, bit for bit
 //! (`tests/scan_reference.rs`).
 
 use mavguide_core::geometry::{point_segment_distance, ray_segment_hit_along};
 use mavguide_core::{ray_direction, Angle, Heading, ScanGeometry, Vec2};
-use mavguide_world::World;
-use std::sync::{Arc, Mutex};
+use mavguide_world::{NearbyWalls, World};
+use std::sync::Arc;
 
 /// A scanning range sensor over one world.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct ScanSensor<'w> {
     world: &'w World,
     geometry: ScanGeometry,
     /// Its rays' tables, shared by its clones.
     fan: Arc<Fan>,
-    /// The walls near the aircraft at one of its last scans (boxed: a flight's sensor is
-    /// moved around whole; behind a lock, never contended, as a sensor may be shared).
-    kept: Mutex<Box<Kept>>,
-}
-
-impl Clone for ScanSensor<'_> {
-    /// The same sensor, keeping no walls yet.
-    fn clone(&self) -> Self {
-        Self {
-            world: self.world,
-            geometry: self.geometry,
-            fan: Arc::clone(&self.fan),
-            kept: Mutex::new(Box::new(Kept::new())),
-        }
-    }
-}
-
-/// The most walls [`Kept`] holds.
-const KEPT_MAX: usize = 64;
-
-/// How much further than the range [`Kept`] looks, metres; it serves while the aircraft is
-/// within half of it of where it looked from.
-const KEPT_MARGIN_M: f64 = 4.0;
-
-/// The walls within the range and a margin of a point: a flight's aircraft moves a few
-/// centimetres a step, so that its scans need not ask the index every step.
-#[derive(Clone, Debug)]
-struct Kept {
-    /// Where they were looked up from (NaN: never).
-    center: Vec2,
-    /// How many; more than [`KEPT_MAX`] when there were too many to keep.
-    count: usize,
-    /// Their ends, in the index's order.
-    walls: [(Vec2, Vec2); KEPT_MAX],
-}
-
-impl Kept {
-    fn new() -> Self {
-        Kept {
-            center: Vec2::new(f64::NAN, f64::NAN),
-            count: 0,
-            walls: [(Vec2::default(), Vec2::default()); KEPT_MAX],
-        }
-    }
-
-    /// True when every wall whose bounding box meets the square of half-side the range about
-    /// `p` is kept (or there were too many to keep).
-    fn covers(&self, p: Vec2) -> bool {
-        let d = p - self.center;
-        d.east.abs() <= KEPT_MARGIN_M / 2.0 && d.north.abs() <= KEPT_MARGIN_M / 2.0
-    }
-
-    fn look_up(&mut self, world: &World, p: Vec2, range: f64) {
-        self.center = Vec2::new(f64::NAN, f64::NAN);
-        self.count = 0;
-        for (_, o) in world.candidates_within(p, range + KEPT_MARGIN_M) {
-            if self.count == KEPT_MAX {
-                self.count = KEPT_MAX + 1;
-                break;
-            }
-            self.walls[self.count] = (o.a, o.b);
-            self.count += 1;
-        }
-        self.center = p;
-    }
-
-    /// The walls kept, unless there were too many.
-    fn walls(&self) -> Option<&[(Vec2, Vec2)]> {
-        self.walls.get(..self.count)
-    }
-}
-
-/// True when the bounding box of the wall `a`-`b` meets the box from `lo` to `hi` (edges
-/// included), as the world's index decides it.
-fn box_meets(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
-    let lower = |x: f64, y: f64| if x < y { x } else { y };
-    let upper = |x: f64, y: f64| if x > y { x } else { y };
-    lower(a.east, b.east) <= hi.east
-        && lower(a.north, b.north) <= hi.north
-        && upper(a.east, b.east) >= lo.east
-        && upper(a.north, b.north) >= lo.north
 }
 
 /// What the scan needs of its rays' directions, worked out once per field of view and ray
@@ -216,6 +136,8 @@ struct View {
     /// (sin, cos) of the heading.
     hsc: (f64, f64),
     range: f64,
+    /// The rays scanned: the fan's, or fewer if the caller gave fewer ranges.
+    rays: usize,
 }
 
 /// A wall near the aircraft, as the scan tests it.
@@ -282,7 +204,6 @@ impl<'w> ScanSensor<'w> {
             world,
             geometry,
             fan: Arc::new(Fan::new(geometry)),
-            kept: Mutex::new(Box::new(Kept::new())),
         }
     }
 
@@ -300,54 +221,58 @@ impl<'w> ScanSensor<'w> {
     /// [`Wall::nearest_hit`]) skips the test: the numbers testing every ray of every wedge
     /// gives, with far fewer tests.
     pub fn scan_into(&self, position: Vec2, heading: Heading, ranges: &mut [f64]) {
-        let n = self.fan.offsets.len().min(ranges.len());
-        let ranges = &mut ranges[..n];
-        ranges.fill(f64::INFINITY);
-        if !position.is_finite() || !heading.radians().is_finite() {
-            return;
-        }
-        let view = View {
-            position,
-            hsc: sin_cos(heading),
-            range: self.geometry.range_m,
-        };
-        if !self.scan_kept(&view, ranges) {
-            self.scan_looked_up(&view, ranges);
+        if let Some(view) = self.view(position, heading, ranges) {
+            self.scan_looked_up(&view, &mut ranges[..view.rays]);
         }
     }
 
-    /// The scan from the walls kept near the aircraft (looked up again if it left them): the
-    /// index's candidates are those kept whose bounding box meets the square of half-side the
-    /// range about the aircraft, as the index's own query finds them. False, `ranges`
-    /// untouched, when they cannot give the looked-up scan's numbers for certain: too many
-    /// walls, or the aircraft on one (where the index's order decides between -0 and +0).
-    fn scan_kept(&self, view: &View, ranges: &mut [f64]) -> bool {
-        let (position, range) = (view.position, view.range);
-        if !(range.is_finite() && range >= 0.0) {
-            return false;
+    /// [`Self::scan_into`] (the same numbers) with the walls near the aircraft found through
+    /// `nearby`, kept between a flight's scans, so that the index is walked every few steps.
+    pub fn scan_into_near(
+        &self,
+        nearby: &mut NearbyWalls,
+        position: Vec2,
+        heading: Heading,
+        ranges: &mut [f64],
+    ) {
+        if let Some(view) = self.view(position, heading, ranges) {
+            let ranges = &mut ranges[..view.rays];
+            if !self.scan_nearby(nearby, &view, ranges) {
+                self.scan_looked_up(&view, ranges);
+            }
         }
-        // A panic while it was held left the walls complete or not marked as covering.
-        let mut kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
-        if !kept.covers(position) {
-            kept.look_up(self.world, position, range);
-        }
-        let Some(near) = kept.walls() else {
-            return false;
-        };
-        let half = Vec2::new(range, range);
-        let (lo, hi) = (position - half, position + half);
+    }
+
+    /// Fills the rays of `ranges` (cut to the fan) with infinity, and says where the scan looks
+    /// from, if it can look at all.
+    fn view(&self, position: Vec2, heading: Heading, ranges: &mut [f64]) -> Option<View> {
+        let n = self.fan.offsets.len().min(ranges.len());
+        ranges[..n].fill(f64::INFINITY);
+        (position.is_finite() && heading.radians().is_finite()).then(|| View {
+            position,
+            hsc: sin_cos(heading),
+            range: self.geometry.range_m,
+            rays: n,
+        })
+    }
+
+    /// The scan from the walls `nearby` gives (the index's candidates, in another order).
+    /// False, `ranges` untouched, when they cannot give the looked-up scan's numbers for
+    /// certain: more walls than are sorted, or the aircraft on one (where the index's order
+    /// decides between -0 and +0).
+    fn scan_nearby(&self, nearby: &mut NearbyWalls, view: &View, ranges: &mut [f64]) -> bool {
         let mut walls = [Wall::default(); NEAREST_MAX];
         let mut order = [0u64; NEAREST_MAX];
         let mut count = 0;
-        for &(a, b) in near {
-            if !box_meets(a, b, lo, hi) {
-                continue;
-            }
-            let wall = Wall::new(view, a, b);
+        for (_, o) in self
+            .world
+            .candidates_near(nearby, view.position, view.range)
+        {
+            let wall = Wall::new(view, o.a, o.b);
             if wall.distance < ON_IT_ORDER_M || count == NEAREST_MAX {
                 return false;
             }
-            if wall.nearest_hit < range {
+            if wall.nearest_hit < view.range {
                 walls[count] = wall;
                 order[count] = wall.order(count);
                 count += 1;

@@ -7,7 +7,7 @@
 use mavguide_core::geometry::{point_segment_distance, ray_segment_hit_along};
 use mavguide_core::{ray_direction, Angle, Heading, ScanGeometry, Vec2};
 use mavguide_sensors::{brute_force_scan, ScanSensor, DEFAULT_SCAN};
-use mavguide_world::{BuildOptions, MapFeature, MapGeometry, World};
+use mavguide_world::{BuildOptions, MapFeature, MapGeometry, NearbyWalls, World};
 
 /// The scan as it was before walls were sorted and occluded rays skipped.
 fn reference_scan(
@@ -144,18 +144,26 @@ fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
 
-/// Asserts the scan from (`p`, `h`) is the reference's, bit for bit, and if `brute`, the brute
-/// force's; returns its hits.
+/// Asserts the scan from (`p`, `h`), asked afresh and through the walls `nearby` kept since the
+/// last poses, is the reference's, bit for bit, and if `brute`, the brute force's; returns its
+/// hits.
 fn check(
     world: &World,
     sensor: &ScanSensor,
+    nearby: &mut NearbyWalls,
     (p, h): (Vec2, Heading),
     ranges: &mut [f64],
     brute: bool,
 ) -> usize {
     let geometry = sensor.geometry();
-    sensor.scan_into(p, h, ranges);
     let reference = reference_scan(world, geometry, p, h);
+    sensor.scan_into_near(nearby, p, h, ranges);
+    assert_eq!(
+        bits(ranges),
+        bits(&reference),
+        "kept walls, at {p:?} heading {h:?} {geometry:?}: {ranges:?} vs {reference:?}"
+    );
+    sensor.scan_into(p, h, ranges);
     assert_eq!(
         bits(ranges),
         bits(&reference),
@@ -194,11 +202,19 @@ fn the_scan_matches_the_reference_on_random_poses() {
         let mut hits = 0;
         for geometry in geometries() {
             let sensor = ScanSensor::new(&world, geometry);
+            let mut nearby = NearbyWalls::for_flight();
             let mut ranges = vec![0.0; geometry.rays as usize];
             for k in 0..600 {
                 let p = Vec2::new(rng.next() * 460.0 - 20.0, rng.next() * 460.0 - 20.0);
                 let h = Heading::from_radians(rng.next() * 6.4 - 3.2);
-                hits += check(&world, &sensor, (p, h), &mut ranges, k % 5 == 0);
+                hits += check(
+                    &world,
+                    &sensor,
+                    &mut nearby,
+                    (p, h),
+                    &mut ranges,
+                    k % 5 == 0,
+                );
             }
         }
         assert!(
@@ -216,6 +232,7 @@ fn the_scan_matches_the_reference_on_awkward_poses() {
     let mut hits = 0;
     for geometry in geometries() {
         let sensor = ScanSensor::new(&world, geometry);
+        let mut nearby = NearbyWalls::for_flight();
         let mut ranges = vec![0.0; geometry.rays as usize];
         for k in 0..1500 {
             let c = corners[(rng.next() * corners.len() as f64) as usize];
@@ -237,7 +254,7 @@ fn the_scan_matches_the_reference_on_awkward_poses() {
                 x if x < 0.5 => Heading::from_degrees((x * 16.0).floor() * 45.0),
                 x => Heading::from_radians(x * 6.4 - 3.2),
             };
-            hits += check(&world, &sensor, (p, h), &mut ranges, false);
+            hits += check(&world, &sensor, &mut nearby, (p, h), &mut ranges, false);
         }
     }
     assert!(
@@ -259,6 +276,7 @@ fn the_scan_matches_the_reference_along_paths() {
         let mut hits = 0;
         for geometry in geometries() {
             let sensor = ScanSensor::new(&world, geometry);
+            let mut nearby = NearbyWalls::for_flight();
             let mut ranges = vec![0.0; geometry.rays as usize];
             let mut p = Vec2::new(rng.next() * 400.0, rng.next() * 400.0);
             let mut h = rng.next() * 6.3;
@@ -272,6 +290,7 @@ fn the_scan_matches_the_reference_along_paths() {
                 hits += check(
                     &world,
                     &sensor,
+                    &mut nearby,
                     (p, Heading::from_radians(h)),
                     &mut ranges,
                     false,

@@ -103,7 +103,9 @@ pub struct FlightFaultSpec {
 }
 
 impl FlightFaultSpec {
-    fn start(&self, setup: &FlightSetup) -> Option<FlightFaults> {
+    /// The flight's faults, boxed: they are most of a flight's size and absent in most flights
+    /// (a vector of flights stays small in cache).
+    fn start(&self, setup: &FlightSetup) -> Option<Box<FlightFaults>> {
         if self.spec.is_off() {
             return None;
         }
@@ -111,7 +113,7 @@ impl FlightFaultSpec {
             SensorConfig::Rays(r) => (r.range_m, None),
             SensorConfig::Scan(g) => (g.range_m, Some(g.rays)),
         };
-        Some(FlightFaults::new(
+        Some(Box::new(FlightFaults::new(
             &self.spec,
             &FaultContext {
                 stream: self.stream,
@@ -121,7 +123,7 @@ impl FlightFaultSpec {
                 range_m,
                 scan_rays,
             },
-        ))
+        )))
     }
 }
 
@@ -615,7 +617,7 @@ pub struct Flight<'w> {
     cfg: SimConfig,
     target: &'w TargetTrack,
     sensors: Sensors<'w>,
-    faults: Option<FlightFaults>,
+    faults: Option<Box<FlightFaults>>,
     record: Recording,
     measures: Measures,
     max_steps: u64,
