@@ -20,8 +20,7 @@ pub use mavguide_core::{RaySensorSpec, ScanGeometry};
 pub use scan::{brute_force_scan, ScanSensor};
 
 use mavguide_core::{
-    closest_on_ray, Detection, Heading, Observation, Obstacle, ObstacleId, Scan, Sensing,
-    SensorKind, Vec2,
+    closest_on_ray, Detection, Heading, Observation, ObstacleId, Scan, Sensing, SensorKind, Vec2,
 };
 use mavguide_world::{NearbyWalls, World};
 
@@ -95,7 +94,10 @@ impl<'w> RangeSensors<'w> {
     /// wall [`closest_on_ray`] picks (the least distance, ties to the lowest id), with the
     /// fewest ray tests.
     pub fn observe(&self, position: Vec2, heading: Heading, target: Vec2) -> Observation {
-        let candidates = self.world.candidates_within(position, self.spec.range_m);
+        let candidates = self
+            .world
+            .candidates_within(position, self.spec.range_m)
+            .map(|(id, o)| (id, o.a, o.b));
         self.observe_among(candidates, position, heading, target)
     }
 
@@ -108,16 +110,15 @@ impl<'w> RangeSensors<'w> {
         heading: Heading,
         target: Vec2,
     ) -> Observation {
-        let candidates = self
-            .world
-            .candidates_near(nearby, position, self.spec.range_m);
+        let candidates = self.world.walls_near(nearby, position, self.spec.range_m);
         self.observe_among(candidates, position, heading, target)
     }
 
-    /// The observation, `candidates` being the walls whose box meets the range's square.
+    /// The observation, `candidates` (id and ends) being the walls whose box meets the
+    /// range's square.
     fn observe_among(
         &self,
-        candidates: impl Iterator<Item = (ObstacleId, Obstacle)>,
+        candidates: impl Iterator<Item = (ObstacleId, Vec2, Vec2)>,
         position: Vec2,
         heading: Heading,
         target: Vec2,
@@ -142,14 +143,14 @@ impl<'w> RangeSensors<'w> {
     /// to `near`; their number, or `None` when there are more than `near` holds.
     fn in_range(
         &self,
-        candidates: impl Iterator<Item = (ObstacleId, Obstacle)>,
+        candidates: impl Iterator<Item = (ObstacleId, Vec2, Vec2)>,
         position: Vec2,
         near: &mut [(f64, u32); NEAR_MAX],
     ) -> Option<usize> {
         let RaySensorSpec { range_m, model } = self.spec;
         let mut n = 0;
-        for (id, obstacle) in candidates {
-            let d = model.distance(&obstacle, position);
+        for (id, a, b) in candidates {
+            let d = model.segment_distance(a, b, position);
             // NaN distances are never detected, as in `closest_on_ray`.
             if d.partial_cmp(&range_m) != Some(core::cmp::Ordering::Less) {
                 continue;

@@ -264,11 +264,8 @@ impl<'w> ScanSensor<'w> {
         let mut walls = [Wall::default(); NEAREST_MAX];
         let mut order = [0u64; NEAREST_MAX];
         let mut count = 0;
-        for (_, o) in self
-            .world
-            .candidates_near(nearby, view.position, view.range)
-        {
-            let wall = Wall::new(view, o.a, o.b);
+        for (_, a, b) in self.world.walls_near(nearby, view.position, view.range) {
+            let wall = Wall::new(view, a, b);
             if wall.distance < ON_IT_ORDER_M || count == NEAREST_MAX {
                 return false;
             }

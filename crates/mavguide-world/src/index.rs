@@ -67,30 +67,26 @@ impl WallIndex {
             return None;
         }
         let env = Aabb::around_segment(p0, p1, max_dist);
-        closest_among(
-            obstacles,
-            self.grid.query(obstacles, env, true),
-            p0,
-            p1,
-            max_dist,
-        )
+        let walls = self.grid.query(obstacles, env, true).map(|id| {
+            let o = &obstacles[id as usize];
+            (id, o.a, o.b)
+        });
+        closest_among(walls, p0, p1, max_dist)
     }
 }
 
-/// Among the obstacles `ids`, the one with the least exact distance to the segment `p0`-`p1`
-/// within `max_dist`, lowest id on ties (so the order of `ids` does not matter).
+/// Among `walls` (id and ends), the one with the least exact distance to the segment
+/// `p0`-`p1` within `max_dist`, lowest id on ties (so their order does not matter).
 #[inline]
 pub(crate) fn closest_among(
-    obstacles: &[Obstacle],
-    ids: impl Iterator<Item = u32>,
+    walls: impl Iterator<Item = (u32, Vec2, Vec2)>,
     p0: Vec2,
     p1: Vec2,
     max_dist: f64,
 ) -> Option<(ObstacleId, f64)> {
     let mut best: Option<(u32, f64)> = None;
-    for id in ids {
-        let o = &obstacles[id as usize];
-        let d = segment_segment_distance(p0, p1, o.a, o.b);
+    for (id, a, b) in walls {
+        let d = segment_segment_distance(p0, p1, a, b);
         if d <= max_dist && best.is_none_or(|(bid, bd)| d < bd || (d == bd && id < bid)) {
             best = Some((id, d));
         }
@@ -118,6 +114,13 @@ impl Aabb {
 
     pub(crate) fn of(o: &Obstacle) -> Self {
         Aabb::from_corners(o.a, o.b)
+    }
+
+    /// True when the bounding box of the segment `a`-`b` meets this box (the comparisons of
+    /// `Aabb::from_corners(a, b).intersects(self)`).
+    #[inline]
+    pub(crate) fn met_by(&self, a: Vec2, b: Vec2) -> bool {
+        Aabb::from_corners(a, b).intersects(self)
     }
 
     /// The square of half-side `radius` about `center`.

@@ -31,7 +31,7 @@ use rstar::RTree;
 
 pub use build::MAX_OBSTACLES;
 pub use error::{MapError, Warning};
-pub use nearby::{NearbyWalls, NEARBY_CAPACITY};
+pub use nearby::{Meeting, NearbyWalls, NEARBY_CAPACITY};
 pub use passage::{narrowest_passage, PassageReport};
 pub use stats::{Bounds, MapStats};
 pub use validate::{MAX_COORD_M, MIN_EDGE_M, MIN_RING_AREA_M2};

@@ -7,28 +7,30 @@
 //! walls the grid would give (every wall whose box meets the asked box meets the held one),
 //! only in another order; every caller breaks ties by id. An aircraft at 10 m/s moves 0.1 m a
 //! step: with a 2 m margin the index is walked about once every 20 steps instead of every
-//! step. Nothing is allocated: the held ids live in a fixed array; a neighbourhood with more
+//! step. Nothing is allocated: the held walls (ids and ends) live in fixed arrays; a neighbourhood with more
 //! walls than it holds is answered by the grid every time.
 
 use crate::index::{closest_among, Aabb};
 use crate::World;
 use mavguide_core::{Obstacle, ObstacleId, Vec2};
 
-/// The most wall ids a [`NearbyWalls`] holds.
+/// The most walls a [`NearbyWalls`] holds.
 pub const NEARBY_CAPACITY: usize = 192;
 
-/// Walls near a moving point, for [`World::candidates_near`] and
+/// Walls near a moving point, for [`World::walls_near`] and
 /// [`World::closest_wall_to_segment_near`]. One per sequence of queries (per flight and kind
 /// of query); for one world only.
 #[derive(Clone, Debug)]
 pub struct NearbyWalls {
     margin_m: f64,
-    /// The box the held ids answer, if any.
+    /// The box the held walls answer, if any.
     held: Option<Aabb>,
-    /// More walls meet `held` than the array holds: ask the grid.
+    /// More walls meet `held` than the arrays hold: ask the grid.
     overflow: bool,
     len: usize,
     ids: [u32; NEARBY_CAPACITY],
+    /// Each held wall's ends, beside its id: the queries read these, not the world's walls.
+    ends: [(Vec2, Vec2); NEARBY_CAPACITY],
 }
 
 impl NearbyWalls {
@@ -54,6 +56,7 @@ impl NearbyWalls {
             overflow: false,
             len: 0,
             ids: [0; NEARBY_CAPACITY],
+            ends: [(Vec2::default(), Vec2::default()); NEARBY_CAPACITY],
         }
     }
 
@@ -70,68 +73,91 @@ impl NearbyWalls {
                 self.overflow = true;
                 break;
             }
+            let o = &world.obstacles[id as usize];
             self.ids[self.len] = id;
+            self.ends[self.len] = (o.a, o.b);
             self.len += 1;
         }
         self.held = Some(held);
     }
 
-    /// The ids of the walls whose bounding box meets `b` (which [`Self::cover`] covered).
+    /// The walls (id, ends) whose bounding box meets `b` (which [`Self::cover`] covered).
     fn meeting<'a>(&'a self, world: &'a World, b: Aabb) -> Meeting<'a> {
-        if self.overflow {
-            Meeting::Grid(world.index.in_box(&world.obstacles, b))
+        let from = if self.overflow {
+            From::Grid(world.index.in_box(&world.obstacles, b), &world.obstacles)
         } else {
-            Meeting::Held {
-                ids: self.ids[..self.len].iter(),
-                obstacles: &world.obstacles,
+            From::Held {
+                ids: &self.ids[..self.len],
+                ends: &self.ends[..self.len],
+                next: 0,
                 b,
             }
-        }
+        };
+        Meeting { from }
     }
 }
 
-/// The walls meeting a box: from the held ids, or from the grid.
-enum Meeting<'a> {
+/// The walls meeting a box: from the held walls, or from the grid.
+pub struct Meeting<'a> {
+    from: From<'a>,
+}
+
+enum From<'a> {
     Held {
-        ids: core::slice::Iter<'a, u32>,
-        obstacles: &'a [Obstacle],
+        ids: &'a [u32],
+        ends: &'a [(Vec2, Vec2)],
+        next: usize,
         b: Aabb,
     },
-    Grid(crate::index::Candidates<'a>),
+    Grid(crate::index::Candidates<'a>, &'a [Obstacle]),
+    Nothing,
 }
 
 impl Iterator for Meeting<'_> {
-    type Item = u32;
+    type Item = (ObstacleId, Vec2, Vec2);
 
-    fn next(&mut self) -> Option<u32> {
-        match self {
-            Meeting::Held { ids, obstacles, b } => ids
-                .by_ref()
-                .copied()
-                .find(|&id| Aabb::of(&obstacles[id as usize]).intersects(b)),
-            Meeting::Grid(g) => g.next(),
+    #[inline]
+    fn next(&mut self) -> Option<(ObstacleId, Vec2, Vec2)> {
+        match &mut self.from {
+            From::Held { ids, ends, next, b } => {
+                while *next < ends.len() {
+                    let k = *next;
+                    *next += 1;
+                    let (a, e) = ends[k];
+                    if b.met_by(a, e) {
+                        return Some((ObstacleId(ids[k]), a, e));
+                    }
+                }
+                None
+            }
+            From::Grid(g, obstacles) => g.next().map(|id| {
+                let o = &obstacles[id as usize];
+                (ObstacleId(id), o.a, o.b)
+            }),
+            From::Nothing => None,
         }
     }
 }
 
 impl World {
-    /// [`World::candidates_within`] (the same walls, in another order) answered through
-    /// `near`, which keeps the walls around the last queries.
-    pub fn candidates_near<'a>(
+    /// The walls [`World::candidates_within`] gives (the same walls, in another order), as
+    /// (id, one end, the other), answered through `near`, which keeps the walls around the
+    /// last queries.
+    pub fn walls_near<'a>(
         &'a self,
         near: &'a mut NearbyWalls,
         center: Vec2,
         radius: f64,
-    ) -> impl Iterator<Item = (ObstacleId, Obstacle)> + 'a {
+    ) -> Meeting<'a> {
         let valid = !(radius.is_nan() || radius < 0.0 || !center.is_finite());
-        let b = Aabb::around(center, radius);
-        if valid {
-            near.cover(self, b);
+        if !valid {
+            return Meeting {
+                from: From::Nothing,
+            };
         }
-        let ids = valid.then(|| near.meeting(self, b));
-        ids.into_iter()
-            .flatten()
-            .map(move |i| (ObstacleId(i), self.obstacles[i as usize]))
+        let b = Aabb::around(center, radius);
+        near.cover(self, b);
+        near.meeting(self, b)
     }
 
     /// [`World::closest_wall_to_segment`] (the same answer) through `near`.
@@ -147,7 +173,8 @@ impl World {
         }
         let b = Aabb::around_segment(p0, p1, max_dist);
         near.cover(self, b);
-        closest_among(&self.obstacles, near.meeting(self, b), p0, p1, max_dist)
+        let walls = near.meeting(self, b).map(|(id, a, e)| (id.0, a, e));
+        closest_among(walls, p0, p1, max_dist)
     }
 }
 
@@ -177,8 +204,8 @@ mod tests {
         World::build(features, &BuildOptions::default()).unwrap().0
     }
 
-    fn sorted(mut v: Vec<u32>) -> Vec<u32> {
-        v.sort_unstable();
+    fn sorted(mut v: Vec<(u32, Vec2, Vec2)>) -> Vec<(u32, Vec2, Vec2)> {
+        v.sort_unstable_by_key(|w| w.0);
         v
     }
 
@@ -198,11 +225,14 @@ mod tests {
                 );
                 let q = p + Vec2::new(0.07, -0.05);
                 let r = [0.0, 0.5, 3.0, 20.0, 45.0][(k % 5) as usize];
-                let via: Vec<u32> = world
-                    .candidates_near(&mut near, p, r)
-                    .map(|(i, _)| i.0)
+                let via: Vec<(u32, Vec2, Vec2)> = world
+                    .walls_near(&mut near, p, r)
+                    .map(|(i, a, b)| (i.0, a, b))
                     .collect();
-                let direct: Vec<u32> = world.candidates_within(p, r).map(|(i, _)| i.0).collect();
+                let direct: Vec<(u32, Vec2, Vec2)> = world
+                    .candidates_within(p, r)
+                    .map(|(i, o)| (i.0, o.a, o.b))
+                    .collect();
                 assert_eq!(sorted(via), sorted(direct), "margin {margin}, step {k}");
                 assert_eq!(
                     world.closest_wall_to_segment_near(&mut seg, p, q, r),
@@ -218,18 +248,21 @@ mod tests {
         let world = blocks(64);
         let mut near = NearbyWalls::new(1000.0);
         let p = Vec2::new(100.0, 60.0);
-        let via: Vec<u32> = world
-            .candidates_near(&mut near, p, 10.0)
-            .map(|(i, _)| i.0)
+        let via: Vec<(u32, Vec2, Vec2)> = world
+            .walls_near(&mut near, p, 10.0)
+            .map(|(i, a, b)| (i.0, a, b))
             .collect();
         assert!(
             near.overflow,
             "256 walls within 1 km: more than the cache holds"
         );
-        let direct: Vec<u32> = world.candidates_within(p, 10.0).map(|(i, _)| i.0).collect();
+        let direct: Vec<(u32, Vec2, Vec2)> = world
+            .candidates_within(p, 10.0)
+            .map(|(i, o)| (i.0, o.a, o.b))
+            .collect();
         assert_eq!(sorted(via), sorted(direct));
         assert!(world
-            .candidates_near(&mut near, Vec2::new(f64::NAN, 0.0), 10.0)
+            .walls_near(&mut near, Vec2::new(f64::NAN, 0.0), 10.0)
             .next()
             .is_none());
     }
