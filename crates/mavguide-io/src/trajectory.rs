@@ -76,6 +76,63 @@ pub fn trajectory_csv_bytes(
     bytes
 }
 
+/// A column of the trajectory CSV, read back from its text.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Column {
+    /// Numbers as the CSV's text reads (correctly rounded; an empty cell is NaN).
+    Numbers(Vec<f64>),
+    /// The cells as written.
+    Text(Vec<String>),
+}
+
+/// The columns of the trajectory CSV [`write_trajectory_csv`] writes, in its order, by name:
+/// numbers as its text reads them, or text for the columns `text` names and for any column
+/// with a cell that is not a number. For callers that want the file's numbers without a file.
+pub fn trajectory_columns(
+    result: &FlightResult,
+    scenario: Option<&crate::ScenarioFile>,
+    text: &[String],
+) -> Vec<(String, Column)> {
+    let bytes = trajectory_csv_bytes(result, scenario);
+    let mut r = csv::Reader::from_reader(bytes.as_slice());
+    let names: Vec<String> = match r.headers() {
+        Ok(h) => h.iter().map(str::to_owned).collect(),
+        Err(_) => return Vec::new(),
+    };
+    let mut cells: Vec<Vec<String>> = vec![Vec::new(); names.len()];
+    for row in r.records().flatten() {
+        for (col, cell) in cells.iter_mut().zip(row.iter()) {
+            col.push(cell.to_owned());
+        }
+    }
+    names
+        .into_iter()
+        .zip(cells)
+        .map(|(name, cells)| {
+            let numbers = if text.contains(&name) {
+                None
+            } else {
+                cells
+                    .iter()
+                    .map(|c| {
+                        if c.is_empty() {
+                            Ok(f64::NAN)
+                        } else {
+                            c.parse::<f64>()
+                        }
+                    })
+                    .collect::<Result<Vec<f64>, _>>()
+                    .ok()
+            };
+            let column = match numbers {
+                Some(v) => Column::Numbers(v),
+                None => Column::Text(cells),
+            };
+            (name, column)
+        })
+        .collect()
+}
+
 /// Writes the trajectory CSV to `out`.
 fn write_trajectory(
     out: impl std::io::Write,

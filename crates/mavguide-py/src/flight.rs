@@ -120,16 +120,15 @@ impl Flight {
         text: Vec<String>,
     ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
         guarded(|| {
-            let bytes =
-                py.detach(|| mavguide_io::trajectory_csv_bytes(&self.result, self.recorded()));
-            let columns = py
-                .detach(|| columns_of(&bytes, &text))
-                .map_err(|e| error(Kind::Internal, e))?;
+            let columns =
+                py.detach(|| mavguide_io::trajectory_columns(&self.result, self.recorded(), &text));
             let out = pyo3::types::PyDict::new(py);
             for (name, column) in columns {
                 match column {
-                    Column::Numbers(v) => out.set_item(name, numpy::PyArray1::from_vec(py, v))?,
-                    Column::Text(v) => out.set_item(name, v)?,
+                    mavguide_io::Column::Numbers(v) => {
+                        out.set_item(name, numpy::PyArray1::from_vec(py, v))?
+                    }
+                    mavguide_io::Column::Text(v) => out.set_item(name, v)?,
                 }
             }
             Ok(out)
@@ -222,50 +221,4 @@ fn check_size((w, h): (u32, u32)) -> PyResult<()> {
         )),
         None => Ok(()),
     }
-}
-
-/// A trajectory column, read from the CSV's text.
-enum Column {
-    Numbers(Vec<f64>),
-    Text(Vec<String>),
-}
-
-/// The columns of the CSV `bytes`, in order: numbers (correctly rounded from the text, as
-/// Python's `float` reads them; an empty cell NaN), or text for the columns `text` names and
-/// any column with a cell that is not a number.
-fn columns_of(bytes: &[u8], text: &[String]) -> Result<Vec<(String, Column)>, csv::Error> {
-    let mut r = csv::Reader::from_reader(bytes);
-    let names: Vec<String> = r.headers()?.iter().map(str::to_owned).collect();
-    let mut cells: Vec<Vec<String>> = vec![Vec::new(); names.len()];
-    for row in r.records() {
-        for (col, cell) in cells.iter_mut().zip(row?.iter()) {
-            col.push(cell.to_owned());
-        }
-    }
-    Ok(names
-        .into_iter()
-        .zip(cells)
-        .map(|(name, cells)| {
-            let numbers = (!text.contains(&name))
-                .then(|| {
-                    cells
-                        .iter()
-                        .map(|c| {
-                            if c.is_empty() {
-                                Ok(f64::NAN)
-                            } else {
-                                c.parse::<f64>()
-                            }
-                        })
-                        .collect::<Result<Vec<f64>, _>>()
-                        .ok()
-                })
-                .flatten();
-            let column = match numbers {
-                Some(v) => Column::Numbers(v),
-                None => Column::Text(cells),
-            };
-            (name, column)
-        })
-        .collect())
 }
