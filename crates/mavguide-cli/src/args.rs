@@ -27,9 +27,9 @@ pub enum Command {
     Analyze(AnalyzeArgs),
     /// Generate maps.
     Gen(GenArgs),
-    /// Draw a flight or a batch (a trajectory CSV, a run JSON or a runs CSV) over its map, or a flight's time series.
+    /// Draw a flight or a batch (a trajectory CSV, a run JSON or a runs CSV or Parquet file) over its map, or a flight's time series.
     Plot(PlotArgs),
-    /// Write an interactive HTML report of a flight or a batch (a trajectory CSV, a run JSON or a runs CSV).
+    /// Write an interactive HTML report of a flight or a batch (a trajectory CSV, a run JSON or a runs CSV or Parquet file).
     Report(ReportArgs),
     /// Convert maps from other formats.
     Import(ImportArgs),
@@ -114,7 +114,7 @@ pub struct OsmArgs {
 #[derive(Debug, Args)]
 pub struct ReportArgs {
     /// A trajectory CSV (`run --trajectory`), a run's JSON (`run --json`, re-flown from the
-    /// scenario it records), or a batch's runs CSV (`batch --out`, whose runs are re-flown);
+    /// scenario it records), or a batch's runs file (`batch --out`, CSV or Parquet, whose runs are re-flown);
     /// re-flown runs are checked to reproduce.
     pub input: PathBuf,
     /// The scenario file the flights used, instead of the one the input records (files written
@@ -264,7 +264,7 @@ pub struct CityArgs {
 #[derive(Debug, Args)]
 pub struct PlotArgs {
     /// A trajectory CSV (`run --trajectory`), a run's JSON (`run --json`, re-flown from the
-    /// scenario it records), or a batch's runs CSV (`batch --out`, whose runs are re-flown);
+    /// scenario it records), or a batch's runs file (`batch --out`, CSV or Parquet, whose runs are re-flown);
     /// re-flown runs are checked to reproduce.
     pub input: PathBuf,
     /// The scenario file the flights used, instead of the one the input records (files written

@@ -335,3 +335,30 @@ fn parquet_errors_are_the_csvs_naming_the_file() {
         "{stderr}"
     );
 }
+
+/// `plot` and `report` read a Parquet runs file as they read the CSV: the same picture and
+/// the same report, byte for byte.
+#[test]
+fn plot_and_report_read_a_parquet_runs_file_as_the_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name);
+    let map = city(dir.path());
+    for out in ["runs.csv", "runs.parquet"] {
+        succeeded(&batch(&map, &["--out", s(&p(out))]));
+    }
+    for (command, ext) in [("plot", "svg"), ("report", "html")] {
+        let mut outputs = Vec::new();
+        for runs in ["runs.csv", "runs.parquet"] {
+            let out = p(&format!("{runs}.{ext}"));
+            ok(&[command, s(&p(runs)), "-o", s(&out)]);
+            outputs.push(std::fs::read(&out).unwrap());
+        }
+        // The report names its input file; nothing else may differ.
+        let text = |b: &[u8], name: &str| String::from_utf8_lossy(b).replace(s(&p(name)), "RUNS");
+        assert_eq!(
+            text(&outputs[0], "runs.csv"),
+            text(&outputs[1], "runs.parquet"),
+            "{command}"
+        );
+    }
+}

@@ -337,21 +337,27 @@ pub struct RunRow {
     pub scenario: Option<crate::ScenarioFile>,
 }
 
-/// True when `path`'s header is a `batch --out` file's (reads the first line only).
+/// True when `path` is a `batch --out` file: a Parquet file (its first bytes), or a CSV file
+/// whose header is the runs file's (reads the first line only).
 pub fn is_runs_csv(path: &Path) -> bool {
-    use std::io::BufRead;
+    use std::io::{BufRead, Read};
+    let mut magic = [0u8; 4];
+    let parquet = std::fs::File::open(path)
+        .and_then(|mut f| f.read_exact(&mut magic))
+        .is_ok_and(|()| crate::runs_parquet::is_parquet(&magic));
     let mut header = String::new();
-    std::fs::File::open(path)
-        .map(|f| std::io::BufReader::new(f).read_line(&mut header))
-        .is_ok_and(|r| r.is_ok())
-        && header.contains("start_east_m")
-        && header.contains(",class,")
+    parquet
+        || std::fs::File::open(path)
+            .map(|f| std::io::BufReader::new(f).read_line(&mut header))
+            .is_ok_and(|r| r.is_ok())
+            && header.contains("start_east_m")
+            && header.contains(",class,")
 }
 
-/// Reads a `batch --out` file back.
+/// Reads a `batch --out` file back: the runs CSV, or the same table as Parquet.
 pub fn read_runs_csv(path: &Path) -> Result<Vec<RunRow>, InputError> {
-    let table = crate::csv::Table::read(path, crate::MAX_RUNS_CSV_ROWS)?;
-    runs_from(path, table)
+    let text = crate::read_runs_shard(path)?;
+    parse_runs_csv(path, &text)
 }
 
 /// [`read_runs_csv`] on a file already in memory: `path` names it in errors, as the file's
