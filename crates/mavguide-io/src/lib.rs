@@ -33,8 +33,8 @@ pub use scenario::{
     SimSpec, StartSpec, TargetSpec, VehicleSpec,
 };
 pub use trajectory::{
-    parse_trajectory_csv, read_trajectory_csv, trajectory_columns, trajectory_csv_bytes,
-    write_trajectory_csv, Column, TrajectoryFile, AIRCRAFT_COLUMNS, BASE_COLUMNS, EXTRA_COLUMNS,
+    parse_trajectory_csv, read_trajectory_csv, trajectory_columns, write_trajectory_csv, Column,
+    TrajectoryFile, AIRCRAFT_COLUMNS, BASE_COLUMNS, EXTRA_COLUMNS,
 };
 
 use std::path::PathBuf;

@@ -67,10 +67,7 @@ pub fn write_trajectory_csv(
 }
 
 /// The trajectory CSV [`write_trajectory_csv`] writes, as bytes in memory.
-pub fn trajectory_csv_bytes(
-    result: &FlightResult,
-    scenario: Option<&crate::ScenarioFile>,
-) -> Vec<u8> {
+fn trajectory_csv_bytes(result: &FlightResult, scenario: Option<&crate::ScenarioFile>) -> Vec<u8> {
     let mut bytes = Vec::new();
     write_trajectory(&mut bytes, result, scenario).expect("writing to memory cannot fail");
     bytes

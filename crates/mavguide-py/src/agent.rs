@@ -302,30 +302,23 @@ pub fn for_agent(file: &mut mavguide_io::ScenarioFile) {
     file.guidance.mode = Some(mode);
 }
 
-/// The sensor an agent of `prepared` (by [`mavguide_scenario::Scenario::prepare_agent`])
-/// reads, and the command limit: the aircraft's usable yaw rate, as the Gymnasium
-/// environments' action space.
-pub fn agent_setup(
-    prepared: &mavguide_scenario::Prepared<'_>,
-    origin: &str,
-) -> PyResult<(SensorKind, Option<ScanGeometry>, f64)> {
-    let limit = prepared
-        .judge_turn_capability()
-        .map_err(|e| error(Kind::Scenario, format!("{origin}: {e}")))?
-        .usable_yaw_rate_rps;
-    Ok(match prepared.scenario().sensor {
-        mavguide_sensors::SensorConfig::Scan(g) => (SensorKind::Scan, Some(g), limit),
-        _ => (SensorKind::Rays, None, limit),
-    })
-}
-
-/// An agent for the flights of `prepared`.
+/// An agent for the flights of `prepared` (by
+/// [`mavguide_scenario::Scenario::prepare_agent`]): it reads the scenario's sensor, and its
+/// commands are clipped to the aircraft's usable yaw rate, as the Gymnasium environments'
+/// action space is.
 pub fn agent_for<'py>(
     agent: &Bound<'py, PyAny>,
     prepared: &mavguide_scenario::Prepared<'_>,
     origin: &str,
 ) -> PyResult<PyAgent<'py>> {
-    let (kind, geometry, limit) = agent_setup(prepared, origin)?;
+    let limit = prepared
+        .judge_turn_capability()
+        .map_err(|e| error(Kind::Scenario, format!("{origin}: {e}")))?
+        .usable_yaw_rate_rps;
+    let (kind, geometry) = match prepared.scenario().sensor {
+        mavguide_sensors::SensorConfig::Scan(g) => (SensorKind::Scan, Some(g)),
+        _ => (SensorKind::Rays, None),
+    };
     PyAgent::new(agent.clone(), kind, geometry, limit)
 }
 

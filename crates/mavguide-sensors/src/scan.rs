@@ -181,6 +181,45 @@ impl Wall {
     }
 }
 
+/// Up to [`NEAREST_MAX`] walls, on the stack, to be tested nearest first (ties in the order
+/// they were met).
+struct Nearest {
+    walls: [Wall; NEAREST_MAX],
+    order: [u64; NEAREST_MAX],
+    count: usize,
+}
+
+impl Nearest {
+    fn new() -> Self {
+        Nearest {
+            walls: [Wall::default(); NEAREST_MAX],
+            order: [0; NEAREST_MAX],
+            count: 0,
+        }
+    }
+
+    fn is_full(&self) -> bool {
+        self.count == NEAREST_MAX
+    }
+
+    /// Adds `wall` (there must be room).
+    fn push(&mut self, wall: Wall) {
+        self.walls[self.count] = wall;
+        self.order[self.count] = wall.order(self.count);
+        self.count += 1;
+    }
+
+    /// Tests each wall's wedge with `sensor`, nearest first.
+    fn test(mut self, sensor: &ScanSensor<'_>, view: &View, ranges: &mut [f64]) {
+        let order = &mut self.order[..self.count];
+        order.sort_unstable();
+        for &key in order.iter() {
+            let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
+            sensor.test_wedge(view, &self.walls[k], ranges);
+        }
+    }
+}
+
 /// True when the aircraft is at least 1e-4 of `S` from the line of the wall `a`-`b`, where `S`
 /// bounds the distances involved (the wall's length, the aircraft's to `a`, the range). Then a
 /// ray's hit, the ratio of two cross products, is computed to a relative error of some
@@ -261,55 +300,37 @@ impl<'w> ScanSensor<'w> {
     /// certain: more walls than are sorted, or the aircraft on one (where the index's order
     /// decides between -0 and +0).
     fn scan_nearby(&self, nearby: &mut NearbyWalls, view: &View, ranges: &mut [f64]) -> bool {
-        let mut walls = [Wall::default(); NEAREST_MAX];
-        let mut order = [0u64; NEAREST_MAX];
-        let mut count = 0;
+        let mut nearest = Nearest::new();
         for (_, a, b) in self.world.walls_near(nearby, view.position, view.range) {
             let wall = Wall::new(view, a, b);
-            if wall.distance < ON_IT_ORDER_M || count == NEAREST_MAX {
+            if wall.distance < ON_IT_ORDER_M || nearest.is_full() {
                 return false;
             }
             if wall.nearest_hit < view.range {
-                walls[count] = wall;
-                order[count] = wall.order(count);
-                count += 1;
+                nearest.push(wall);
             }
         }
-        let order = &mut order[..count];
-        order.sort_unstable();
-        for &key in order.iter() {
-            let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
-            self.test_wedge(view, &walls[k], ranges);
-        }
+        nearest.test(self, view, ranges);
         true
     }
 
     /// The scan from the walls the index yields.
     fn scan_looked_up(&self, view: &View, ranges: &mut [f64]) {
-        let mut walls = [Wall::default(); NEAREST_MAX];
-        let mut order = [0u64; NEAREST_MAX];
-        let mut count = 0;
+        let mut nearest = Nearest::new();
         let mut candidates = self.world.candidates_within(view.position, view.range);
         for (_, o) in candidates.by_ref() {
             let wall = Wall::new(view, o.a, o.b);
             if wall.nearest_hit >= view.range {
                 continue;
             }
-            walls[count] = wall;
-            order[count] = wall.order(count);
-            count += 1;
-            if count == NEAREST_MAX {
+            nearest.push(wall);
+            if nearest.is_full() {
                 break;
             }
         }
         // Ties in the index's order: a hit at t = 0 may be -0 or +0, and the first one met is
         // kept.
-        let order = &mut order[..count];
-        order.sort_unstable();
-        for &key in order.iter() {
-            let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
-            self.test_wedge(view, &walls[k], ranges);
-        }
+        nearest.test(self, view, ranges);
         // A crowded map: the rest in the index's order (the walls the aircraft is on among
         // them came after those among the first in that order too).
         for (_, o) in candidates {
