@@ -4,9 +4,11 @@
 //! episode's start allocates its aircraft and flight).
 //!
 //! Each flight is a [`mavguide_sim::Flight`], the simulator `mavguide run` flies and judges,
-//! with the agent in the guidance's place. Episodes are seeded: every flight has its own
-//! ChaCha8 stream, from which each episode draws one number that picks its start and target
-//! (the batch protocols' planners) and seeds its faults' stream.
+//! with the agent in the guidance's place; an episode restarts its flight, so the N flights
+//! stay where the environment first put them in memory and share their scan's tables.
+//! Episodes are seeded: every flight has its own ChaCha8 stream, from which each episode draws
+//! one number that picks its start and target (the batch protocols' planners) and seeds its
+//! faults' stream.
 
 use crate::errors::{error, guarded, Kind};
 use crate::flight::{map_of, scenario_file};
@@ -14,7 +16,7 @@ use crate::map::World;
 use mavguide_core::{GuidanceInput, GuidanceOutput, Heading, Sensing, StateLabel, Vec2, YawRate};
 use mavguide_maps::LoadedMap;
 use mavguide_scenario::{GuidanceMode, Scenario};
-use mavguide_sim::{Flight, FlightSetup, Outcome, Sample, TargetTrack};
+use mavguide_sim::{Flight, Outcome, Sample, TargetTrack};
 use mavguide_vehicle::{Pose, Vehicle};
 use mavguide_world::Bounds;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadwriteArray1, PyReadwriteArray2};
@@ -33,18 +35,15 @@ const AGENT: StateLabel = StateLabel {
     name: "AGENT",
 };
 
-/// What an episode's flight borrows: the map and the episode's setup.
-struct EpisodeSetup {
-    map: Arc<LoadedMap>,
-    setup: FlightSetup,
-}
+/// The environment's flights, one per slot.
+type Flights<'w> = Vec<Flight<'w>>;
 
 self_cell::self_cell!(
-    /// An episode: its setup and the flight that borrows it.
-    struct Episode {
-        owner: EpisodeSetup,
-        #[not_covariant]
-        dependent: Flight,
+    /// The flights and the map they borrow.
+    struct Fleet {
+        owner: Arc<LoadedMap>,
+        #[covariant]
+        dependent: Flights,
     }
 );
 
@@ -67,10 +66,12 @@ struct Rewards {
     per_step: f64,
 }
 
-/// One flight and the stream its episodes are drawn from.
+/// What a flight has besides its [`Flight`]: the stream its episodes are drawn from, its
+/// aircraft and its episode's reward state.
 struct Slot {
     rng: ChaCha8Rng,
-    episode: Option<Episode>,
+    /// An episode has started (the flight is flying one, or ended one).
+    started: bool,
     vehicle: Box<dyn Vehicle + Send + Sync>,
     /// The true distance to the target before the step, metres.
     distance_m: f64,
@@ -92,6 +93,7 @@ pub struct FlightEnvs {
     range_m: f64,
     record: bool,
     slots: Vec<Slot>,
+    fleet: Fleet,
 }
 
 fn input(message: impl std::fmt::Display) -> PyErr {
@@ -214,6 +216,16 @@ impl FlightEnvs {
                 )))
                 }
             };
+            // Every flight a clone of one: they share the scan's tables.
+            let first = scenario
+                .vehicle
+                .build(scenario.start)
+                .map_err(|e| error(Kind::Scenario, e))?;
+            let setup = scenario.flight_setup();
+            let fleet = Fleet::new(Arc::clone(&map), |m| {
+                let flight = Flight::new(&m.world, &setup, &*first);
+                vec![flight; num_envs]
+            });
             let mut envs = FlightEnvs {
                 map,
                 scenario,
@@ -229,12 +241,13 @@ impl FlightEnvs {
                 range_m: geometry.range_m,
                 record,
                 slots: Vec::with_capacity(num_envs),
+                fleet,
             };
             for i in 0..num_envs {
                 let vehicle = envs.vehicle_at(envs.scenario.start)?;
                 envs.slots.push(Slot {
                     rng: ChaCha8Rng::seed_from_u64(i as u64),
-                    episode: None,
+                    started: false,
                     vehicle,
                     distance_m: 0.0,
                     ended: None,
@@ -359,10 +372,11 @@ impl FlightEnvs {
     /// Flight `index`'s time in its episode, seconds.
     fn t_s(&self, index: usize) -> PyResult<f64> {
         self.slot_index(index)?;
-        Ok(self.slots[index]
-            .episode
-            .as_ref()
-            .map_or(0.0, |e| e.with_dependent(|_, f| f.t_s())))
+        Ok(if self.slots[index].started {
+            self.fleet.borrow_dependent()[index].t_s()
+        } else {
+            0.0
+        })
     }
 
     /// Flight `index`'s episode so far over the map, as RGB pixels (height x width x 3).
@@ -375,11 +389,10 @@ impl FlightEnvs {
         guarded(|| {
             self.slot_index(index)?;
             let slot = &self.slots[index];
-            let episode = slot
-                .episode
-                .as_ref()
-                .ok_or_else(|| input("render: reset the environment first"))?;
-            let target = &episode.borrow_owner().setup.target;
+            if !slot.started {
+                return Err(input("render: reset the environment first"));
+            }
+            let target = self.fleet.borrow_dependent()[index].target();
             let view = mavguide_plot::FlightView {
                 samples: &slot.path,
                 transitions: &[],
@@ -519,21 +532,16 @@ impl FlightEnvs {
         let observing = self.observing();
         let slot = &mut self.slots[index];
         slot.vehicle = vehicle;
-        let owner = EpisodeSetup {
-            map: Arc::clone(&self.map),
-            setup,
-        };
-        let v: &dyn Vehicle = &*slot.vehicle;
-        slot.episode = Some(Episode::new(owner, |o| {
-            Flight::new(&o.map.world, &o.setup, v)
-        }));
+        slot.started = true;
         slot.ended = None;
         slot.path.clear();
-        let target_now = slot.episode.as_ref().map_or(Vec2::default(), |e| {
-            e.borrow_owner().setup.target.position_at(0.0)
-        });
+        let target_now = setup.target.position_at(0.0);
         slot.distance_m = slot.vehicle.pose().position.distance(target_now);
-        observe(slot, &observing, obs);
+        self.fleet.with_dependent_mut(|_, flights| {
+            let flight = &mut flights[index];
+            flight.restart(&setup, &*slot.vehicle);
+            observe(slot, flight, &observing, obs);
+        });
         Ok(())
     }
 
@@ -548,7 +556,7 @@ impl FlightEnvs {
         let size = self.obs_size();
         for i in 0..self.slots.len() {
             let o = &mut obs[i * size..(i + 1) * size];
-            if self.slots[i].ended.is_some() || self.slots[i].episode.is_none() {
+            if self.slots[i].ended.is_some() || !self.slots[i].started {
                 self.start_episode(i, o)?;
                 rewards[i] = 0.0;
                 terminated[i] = false;
@@ -570,7 +578,6 @@ impl FlightEnvs {
         let r = self.rewards;
         let observing = self.observing();
         let slot = &mut self.slots[i];
-        let episode = slot.episode.as_mut().expect("an episode is under way");
         let out = GuidanceOutput {
             yaw_rate_cmd: YawRate::from_rps(command),
             state: AGENT,
@@ -579,22 +586,22 @@ impl FlightEnvs {
             heading_cmd: None,
             memory_full: false,
         };
-        let vehicle = &mut *slot.vehicle;
-        let (ended, target) = episode.with_dependent_mut(|o, f| {
-            let ended = f.act(vehicle, &out);
-            (ended, o.setup.target.position_at(f.t_s()))
-        });
-        let distance = vehicle.pose().position.distance(target);
-        let mut reward = r.progress_per_m * (slot.distance_m - distance) + r.per_step;
-        reward += match ended {
-            Some(Outcome::Collided) => r.collision,
-            Some(Outcome::Reached) => r.capture,
-            _ => 0.0,
-        };
-        slot.distance_m = distance;
-        slot.ended = ended;
-        observe(slot, &observing, obs);
-        (reward, ended)
+        self.fleet.with_dependent_mut(|_, flights| {
+            let flight = &mut flights[i];
+            let ended = flight.act(&mut *slot.vehicle, &out);
+            let target = flight.target().position_at(flight.t_s());
+            let distance = slot.vehicle.pose().position.distance(target);
+            let mut reward = r.progress_per_m * (slot.distance_m - distance) + r.per_step;
+            reward += match ended {
+                Some(Outcome::Collided) => r.collision,
+                Some(Outcome::Reached) => r.capture,
+                _ => 0.0,
+            };
+            slot.distance_m = distance;
+            slot.ended = ended;
+            observe(slot, flight, &observing, obs);
+            (reward, ended)
+        })
     }
 }
 
@@ -609,24 +616,23 @@ struct Observing {
 /// Senses flight `slot` and writes what it sees to `obs` (the scan ranges, no return as the
 /// range; sin and cos of the heading; the bearing to the target from the heading, radians in
 /// [-pi, pi], positive to the right; the distance to it, m; the airspeed, m/s).
-fn observe(slot: &mut Slot, env: &Observing, obs: &mut [f32]) {
+fn observe(slot: &mut Slot, flight: &mut Flight<'_>, env: &Observing, obs: &mut [f32]) {
     let Observing {
         range_m,
         airspeed_mps,
         record,
     } = *env;
     let vehicle: &dyn Vehicle = &*slot.vehicle;
-    let episode = slot.episode.as_mut().expect("an episode is under way");
     let (ranges, extra) = obs.split_at_mut(obs.len() - EXTRA);
-    let (heading, position, target, t) = episode.with_dependent_mut(|_, f| {
-        let input: GuidanceInput<'_> = f.sense(vehicle);
+    let (heading, position, target, t) = {
+        let input: GuidanceInput<'_> = flight.sense(vehicle);
         if let Sensing::Scan(scan) = &input.sensing {
             for (o, &r) in ranges.iter_mut().zip(scan.ranges_m) {
                 *o = r.min(range_m) as f32;
             }
         }
         (input.heading, input.position, input.target, input.t_s)
-    });
+    };
     let h = heading.radians();
     let bearing = Heading::bearing(position, target).radians() - h;
     let telemetry = vehicle.telemetry();

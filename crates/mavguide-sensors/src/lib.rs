@@ -231,6 +231,24 @@ impl<'w> Sensors<'w> {
         }
     }
 
+    /// Makes this sensor the one [`Sensors::new`] gives for `config`, keeping its buffers (and,
+    /// for the same scan, its rays' tables): for a flight started again.
+    pub fn restart(&mut self, world: &'w World, config: &SensorConfig) {
+        match (&mut *self, config) {
+            (Sensors::Scan(s, buf, nearby), SensorConfig::Scan(g))
+                if s.geometry() == *g && std::ptr::eq(s.world(), world) =>
+            {
+                buf.fill(f64::INFINITY);
+                nearby.clear();
+            }
+            (Sensors::Rays(r, nearby), SensorConfig::Rays(spec)) => {
+                *r = RangeSensors::new(world, *spec);
+                nearby.clear();
+            }
+            _ => *self = Sensors::new(world, config),
+        }
+    }
+
     /// One step's sensing from `position` with `heading`, the target being at `target`.
     pub fn sense(&mut self, position: Vec2, heading: Heading, target: Vec2) -> Sensing<'_> {
         match self {

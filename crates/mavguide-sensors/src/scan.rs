@@ -28,13 +28,16 @@ struct Fan {
     /// (sin, cos) of each ray's offset from the heading.
     offsets: Vec<(f64, f64)>,
     /// Each ray's pseudo-angle from the heading (see [`pseudo_angle`]), increasing with the ray
-    /// index.
+    /// index, then infinity (so that a search never runs off the end).
     pseudo: Vec<f64>,
     /// A lookup table over pseudo-angles in [-2, 2], which finds a wedge's rays without a
     /// binary search: `bins[b]` is the number of rays below the edge `-2 + b / bin_scale`.
     bins: Vec<u16>,
     /// Bins per unit of pseudo-angle, a power of two.
     bin_scale: f64,
+    /// At least the most rays in any three consecutive bins: how far on from a bin's count a
+    /// search can have to go (taken as steps without branches).
+    steps: usize,
 }
 
 impl Fan {
@@ -42,21 +45,28 @@ impl Fan {
         let offsets: Vec<_> = (0..geometry.rays as usize)
             .map(|i| geometry.offset_sin_cos(i))
             .collect();
-        let pseudo: Vec<f64> = offsets.iter().map(|&(s, c)| pseudo_angle(s, c)).collect();
+        let mut pseudo: Vec<f64> = offsets.iter().map(|&(s, c)| pseudo_angle(s, c)).collect();
         // A power of two, so that the bins' edges are exact.
         let bins = (4 * offsets.len()).next_power_of_two().max(MIN_BINS);
         let bin_scale = bins as f64 / 4.0;
-        let bins = (0..=bins)
+        let bins: Vec<u16> = (0..=bins)
             .map(|b| {
                 let edge = -2.0 + b as f64 / bin_scale;
                 pseudo.partition_point(|&q| q < edge) as u16
             })
             .collect();
+        let steps = (0..bins.len())
+            .map(|b| usize::from(bins[(b + 3).min(bins.len() - 1)] - bins[b]))
+            .max()
+            .unwrap_or(0)
+            + 1;
+        pseudo.push(f64::INFINITY);
         Fan {
             offsets,
             pseudo,
             bins,
             bin_scale,
+            steps,
         }
     }
 }
@@ -66,16 +76,14 @@ impl Fan {
 /// `atan2`, and only its order matters here.
 fn pseudo_angle(right: f64, forward: f64) -> f64 {
     let sum = right.abs() + forward.abs();
-    if sum == 0.0 {
-        return 0.0;
-    }
     let q = right / sum;
-    if forward >= 0.0 {
-        q
-    } else if right >= 0.0 {
-        2.0 - q
+    // Selects, not branches: which quadrant a wall's end lies in is hard to predict.
+    let two = if right >= 0.0 { 2.0 } else { -2.0 };
+    let p = if forward >= 0.0 { q } else { two - q };
+    if sum == 0.0 {
+        0.0
     } else {
-        -2.0 - q
+        p
     }
 }
 
@@ -209,13 +217,20 @@ impl Nearest {
         self.count += 1;
     }
 
-    /// Tests each wall's wedge with `sensor`, nearest first.
-    fn test(mut self, sensor: &ScanSensor<'_>, view: &View, ranges: &mut [f64]) {
+    /// Tests each wall's wedge with `sensor`, nearest first. Every wedge's rays are found
+    /// first: that work does not depend on the rays' ranges, so the processor overlaps the
+    /// walls' (long) chains of arithmetic.
+    fn test(&mut self, sensor: &ScanSensor<'_>, view: &View, ranges: &mut [f64]) {
         let order = &mut self.order[..self.count];
         order.sort_unstable();
-        for &key in order.iter() {
+        let mut spans = [Spans::default(); NEAREST_MAX];
+        for (spans, &key) in spans.iter_mut().zip(order.iter()) {
             let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
-            sensor.test_wedge(view, &self.walls[k], ranges);
+            *spans = sensor.wedge(view, &self.walls[k], ranges.len());
+        }
+        for (spans, &key) in spans.iter().zip(order.iter()) {
+            let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
+            sensor.test_rays(view, &self.walls[k], *spans, ranges);
         }
     }
 }
@@ -249,6 +264,11 @@ impl<'w> ScanSensor<'w> {
     /// The geometry in use.
     pub fn geometry(&self) -> ScanGeometry {
         self.geometry
+    }
+
+    /// The world it scans.
+    pub fn world(&self) -> &'w World {
+        self.world
     }
 
     /// Writes the scan from `position` with `heading` into `ranges` (one per ray; extra
@@ -336,32 +356,20 @@ impl<'w> ScanSensor<'w> {
         for (_, o) in candidates {
             let wall = Wall::new(view, o.a, o.b);
             if wall.nearest_hit < view.range {
-                self.test_wedge(view, &wall, ranges);
+                let spans = self.wedge(view, &wall, ranges.len());
+                self.test_rays(view, &wall, spans, ranges);
             }
         }
     }
 
-    /// Tests the rays of the wedge `wall` subtends (all of them if the aircraft is on it).
-    fn test_wedge(&self, view: &View, wall: &Wall, ranges: &mut [f64]) {
-        let n = ranges.len();
-        let hsc = view.hsc;
-        let hit = Hit::new(view, wall);
-        let mut test = |lo: usize, hi: usize| {
-            let hi = hi.min(n);
-            if lo >= hi {
-                return;
-            }
-            for (r, &offset) in ranges[lo..hi].iter_mut().zip(&self.fan.offsets[lo..hi]) {
-                if *r > wall.nearest_hit {
-                    hit.test(ray_direction(hsc, offset), r);
-                }
-            }
-        };
+    /// The rays of the wedge `wall` subtends, of `n` rays (all of them if the aircraft is on
+    /// it).
+    fn wedge(&self, view: &View, wall: &Wall, n: usize) -> Spans {
         if wall.distance < 1e-9 {
-            test(0, n);
-            return;
+            return Spans([(0, n as u16), (0, 0)]);
         }
-        let (ra, rb) = (hit.w, wall.b - view.position);
+        let hsc = view.hsc;
+        let (ra, rb) = (wall.a - view.position, wall.b - view.position);
         // Body frame: right = (cos h, -sin h), forward = (sin h, cos h) in (east, north).
         let to_body = |v: Vec2| {
             (
@@ -379,31 +387,60 @@ impl<'w> ScanSensor<'w> {
         let (b1, b2) = (to_body(w1), to_body(w2));
         let (p1, p2) = (pseudo_angle(b1.0, b1.1), pseudo_angle(b2.0, b2.1));
         let back = Vec2::new(-hsc.0, -hsc.1);
-        let crosses_back = w1.cross(back) <= 0.0 && back.cross(w2) <= 0.0;
+        let crosses_back = (w1.cross(back) <= 0.0) & (back.cross(w2) <= 0.0);
         // Rays are in increasing pseudo-angle; one extra ray each side absorbs rounding.
-        let first = self.first_at_or_after(p1).saturating_sub(1);
-        let last = self.last_before_or_at(p2) + 1;
-        if crosses_back {
-            test(first, n);
-            test(0, last);
+        let first = self.first_at_or_after(p1).saturating_sub(1) as u16;
+        let last = (self.last_before_or_at(p2) + 1).min(n) as u16;
+        let n = n as u16;
+        Spans(if crosses_back {
+            [(first, n), (0, last)]
         } else {
-            test(first, last);
+            [(first, last), (0, 0)]
+        })
+    }
+
+    /// Tests the rays of `spans` against `wall`.
+    fn test_rays(&self, view: &View, wall: &Wall, spans: Spans, ranges: &mut [f64]) {
+        let hit = Hit::new(view, wall);
+        let n = ranges.len();
+        for (lo, hi) in spans.0 {
+            let (lo, hi) = (usize::from(lo), usize::from(hi).min(n));
+            if lo >= hi {
+                continue;
+            }
+            let (ranges, offsets) = (&mut ranges[lo..hi], &self.fan.offsets[lo..hi]);
+            if hit.test_all(view.hsc, offsets, ranges) {
+                // A ray parallel to the wall: the general test, for those rays alone.
+                for (r, &offset) in ranges.iter_mut().zip(offsets) {
+                    let d = ray_direction(view.hsc, offset);
+                    if d.cross(hit.e) == 0.0 {
+                        hit.test(d, r);
+                    }
+                }
+            }
         }
     }
 
     /// The first ray whose pseudo-angle is at least `p` (the number of rays below it).
     fn first_at_or_after(&self, p: f64) -> usize {
-        let mut i = self.no_later_than(p);
-        while self.fan.pseudo.get(i).is_some_and(|&q| q < p) {
-            i += 1;
-        }
-        i
+        self.count_from_bin(p, |q| q < p)
     }
 
     /// The number of rays whose pseudo-angle is at most `p`.
     fn last_before_or_at(&self, p: f64) -> usize {
+        self.count_from_bin(p, |q| q <= p)
+    }
+
+    /// The number of rays whose pseudo-angle passes `below` (true for a first run of rays),
+    /// counted on from the lookup table's count for `p`.
+    fn count_from_bin(&self, p: f64, below: impl Fn(f64) -> bool) -> usize {
+        let pseudo = &self.fan.pseudo;
         let mut i = self.no_later_than(p);
-        while self.fan.pseudo.get(i).is_some_and(|&q| q <= p) {
+        for _ in 0..self.fan.steps {
+            i += usize::from(below(pseudo[i]));
+        }
+        // Never taken, by the bound: the count stands on the comparisons alone.
+        while below(pseudo[i]) {
             i += 1;
         }
         i
@@ -422,6 +459,11 @@ impl<'w> ScanSensor<'w> {
         self.geometry.offset(i)
     }
 }
+
+/// The rays a wall's wedge covers: up to two spans of ray indices, `lo..hi` (two when the
+/// wedge straddles the fan's break behind the aircraft), first then second.
+#[derive(Clone, Copy, Default)]
+struct Spans([(u16, u16); 2]);
 
 /// One wall's ray test with what does not depend on the ray worked out once: the numbers
 /// [`ray_segment_hit_along`] gives, by the same operations (`tests/scan_reference.rs` checks
@@ -451,6 +493,25 @@ impl Hit {
             e,
             w_cross_e: w.cross(e),
         }
+    }
+
+    /// [`Self::test`] for every ray of `offsets` (for a heading with (sin, cos) `hsc`) but
+    /// those parallel to the wall, which it leaves alone and says there are. Straight-line
+    /// code: the compiler tests several rays at once.
+    #[inline]
+    fn test_all(&self, hsc: (f64, f64), offsets: &[(f64, f64)], ranges: &mut [f64]) -> bool {
+        let mut parallel = false;
+        for (r, &offset) in ranges.iter_mut().zip(offsets) {
+            let d = ray_direction(hsc, offset);
+            let denom = d.cross(self.e);
+            // A parallel ray's quotients are infinite or NaN: no hit here.
+            parallel |= denom == 0.0;
+            let t = self.w_cross_e / denom;
+            let s = self.w.cross(d) / denom;
+            let hit = (t >= 0.0) & (t < self.range) & (t < *r) & (0.0..=1.0).contains(&s);
+            *r = if hit { t } else { *r };
+        }
+        parallel
     }
 
     /// Lowers `r` to the hit along the ray of unit direction `d`, if it is nearer and within

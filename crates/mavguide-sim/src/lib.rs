@@ -612,10 +612,11 @@ pub fn fly(
 /// `sense`, the guidance's step, `act`, until `act` says the flight has ended. An agent that is
 /// not a [`Guidance`] (a learning agent, a script) flies the same simulator, judged the same
 /// way, by giving `act` its own output.
+#[derive(Clone)]
 pub struct Flight<'w> {
     world: &'w World,
     cfg: SimConfig,
-    target: &'w TargetTrack,
+    target: TargetTrack,
     sensors: Sensors<'w>,
     faults: Option<Box<FlightFaults>>,
     record: Recording,
@@ -632,24 +633,58 @@ pub struct Flight<'w> {
 impl<'w> Flight<'w> {
     /// A flight of `vehicle`, at its start pose, as `setup` says (which should have passed
     /// [`validate`]).
-    pub fn new(world: &'w World, setup: &'w FlightSetup, vehicle: &dyn Vehicle) -> Self {
-        let cfg = setup.sim;
+    pub fn new(world: &'w World, setup: &FlightSetup, vehicle: &dyn Vehicle) -> Self {
         let start = vehicle.pose().position;
-        Flight {
+        let target = setup.target.position_at(0.0);
+        let mut flight = Flight {
             world,
-            cfg,
-            target: &setup.target,
+            cfg: setup.sim,
+            target: setup.target.clone(),
             sensors: Sensors::new(world, &setup.sensor),
-            faults: setup.faults.start(setup),
+            faults: None,
             record: Recording::new(setup),
-            measures: Measures::at_start(world, start, setup.target.position_at(0.0)),
-            max_steps: ((cfg.max_time_s / cfg.dt_s).round() as u64).min(MAX_STEPS),
+            measures: Measures::at_start(world, start, target),
+            max_steps: 0,
             step: 0,
             t: 0.0,
             now: None,
             last_fault: None,
             ended: None,
-        }
+        };
+        flight.start(setup);
+        flight
+    }
+
+    /// Starts this flight again, as [`Flight::new`] over the same world would, for `vehicle`
+    /// as `setup` says: the same steps and judgement bit for bit, with the buffers and the
+    /// sensor's tables kept (an environment flies episode after episode without scattering
+    /// its flights over the heap). Clones of a flight share its sensor's tables.
+    pub fn restart(&mut self, setup: &FlightSetup, vehicle: &dyn Vehicle) {
+        self.target.clone_from(&setup.target);
+        self.sensors.restart(self.world, &setup.sensor);
+        self.record = Recording::new(setup);
+        let start = vehicle.pose().position;
+        self.measures
+            .restart(self.world, start, setup.target.position_at(0.0));
+        self.start(setup);
+    }
+
+    /// The state of a flight at its start that does not hold buffers.
+    fn start(&mut self, setup: &FlightSetup) {
+        let cfg = setup.sim;
+        self.cfg = cfg;
+        self.faults = setup.faults.start(setup);
+        self.max_steps = ((cfg.max_time_s / cfg.dt_s).round() as u64).min(MAX_STEPS);
+        self.step = 0;
+        self.t = 0.0;
+        self.now = None;
+        self.last_fault = None;
+        self.ended = None;
+    }
+
+    /// Where the target is over time.
+    pub fn target(&self) -> &TargetTrack {
+        &self.target
     }
 
     /// Time now, seconds.
@@ -788,6 +823,7 @@ impl<'w> Flight<'w> {
 }
 
 /// What the simulator measures and judges along a flight.
+#[derive(Clone)]
 struct Measures {
     path_length: f64,
     min_clearance: f64,
@@ -800,14 +836,27 @@ struct Measures {
 
 impl Measures {
     fn at_start(world: &World, start: Vec2, target: Vec2) -> Self {
-        Measures {
+        let mut m = Measures {
             path_length: 0.0,
-            min_clearance: world.nearest_wall(start).map_or(f64::INFINITY, |(_, d)| d),
-            min_target: start.distance(target),
+            min_clearance: f64::INFINITY,
+            min_target: f64::INFINITY,
             collision: None,
             outcome: Outcome::Timeout,
             nearby: Box::new(NearbyWalls::for_flight()),
-        }
+        };
+        m.restart(world, start, target);
+        m
+    }
+
+    /// The measures of a flight starting at `start` with the target at `target`, the walls'
+    /// cache kept but emptied.
+    fn restart(&mut self, world: &World, start: Vec2, target: Vec2) {
+        self.path_length = 0.0;
+        self.min_clearance = world.nearest_wall(start).map_or(f64::INFINITY, |(_, d)| d);
+        self.min_target = start.distance(target);
+        self.collision = None;
+        self.outcome = Outcome::Timeout;
+        self.nearby.clear();
     }
 
     /// Judges the step from `p0` to `p1`, ending at `t` with the target at `target`: its
@@ -859,6 +908,7 @@ impl Measures {
 
 /// What a flight keeps of its steps: the state changes always; every step and scan when the
 /// trajectory is recorded.
+#[derive(Clone)]
 struct Recording {
     every_step: bool,
     transitions: Vec<TransitionRecord>,

@@ -60,6 +60,14 @@ impl NearbyWalls {
         }
     }
 
+    /// Forgets the held walls, as if new (the next query walks the grid): for a cache reused
+    /// by another flight, whose queries then get their answers in a new cache's order.
+    pub fn clear(&mut self) {
+        self.held = None;
+        self.overflow = false;
+        self.len = 0;
+    }
+
     /// Makes the held walls cover `b`, walking the grid if they do not.
     fn cover(&mut self, world: &World, b: Aabb) {
         if self.held.is_some_and(|h| h.contains(&b)) {
