@@ -1,9 +1,11 @@
 //! The scanning range sensor: for each wall near the aircraft, only the rays whose direction
 //! falls inside the angle the wall subtends are tested, found from the rays' pseudo-angles by a
-//! lookup table; the walls are tested nearest first, and a ray that already met a wall nearer
-//! than the next one can be is not tested against it; the test itself is the exact ray-segment
-//! intersection. A flight's scans find the walls near the aircraft through a caller-owned
-//! [`NearbyWalls`], which walks the world's index only every few steps.
+//! lookup table; the test itself is the exact ray-segment intersection, run over a wedge's rays
+//! without branches (the compiler tests two rays at once). Every wall's wedge is found before
+//! any ray is tested, so that the walls' arithmetic overlaps. A flight's scans find the walls
+//! near the aircraft through a caller-owned [`NearbyWalls`], which walks the world's index only
+//! every few steps; the index's own answer is tested nearest wall first, the order that
+//! decides between -0 and +0 when the aircraft is on a wall.
 //! Every answer is the one testing every ray of every wall's wedge gives, bit for bit
 //! (`tests/scan_reference.rs`).
 
@@ -138,6 +140,10 @@ const NEAREST_MAX: usize = 32;
 /// Below this distance, metres, walls are sorted as if the aircraft were on them.
 const ON_IT_ORDER_M: f64 = 1e-6;
 
+/// [`Wall::bounded`] works a wall's distance out exactly when its bounding box is nearer than
+/// this, metres (twice [`ON_IT_ORDER_M`]).
+const EXACT_BELOW_M: f64 = 2e-6;
+
 /// Where one scan looks from.
 struct View {
     position: Vec2,
@@ -146,6 +152,9 @@ struct View {
     range: f64,
     /// The rays scanned: the fan's, or fewer if the caller gave fewer ranges.
     rays: usize,
+    /// A wall's bounding box at least the square root of this away is out of range, with
+    /// room for [`Wall::nearest_hit`]'s allowance: `(range (1 + 1e-6) + 1e-6)^2`.
+    in_range_below_sq: f64,
 }
 
 /// A wall near the aircraft, as the scan tests it.
@@ -153,11 +162,13 @@ struct View {
 struct Wall {
     a: Vec2,
     b: Vec2,
-    /// Its distance from the aircraft, metres.
+    /// Its distance from the aircraft, metres (from [`Wall::bounded`], far from it: a lower
+    /// bound, at least [`EXACT_BELOW_M`]).
     distance: f64,
     /// No ray's hit on this wall, as `ray_segment_hit_along` computes it, is less than this
     /// (minus infinity when the aircraft is so close to the wall's line that rounding could
-    /// bring a grazing ray's hit much nearer than the wall).
+    /// bring a grazing ray's hit much nearer than the wall): at the range or beyond, the
+    /// wall is not tested.
     nearest_hit: f64,
 }
 
@@ -173,6 +184,31 @@ impl Wall {
             } else {
                 f64::NEG_INFINITY
             },
+        }
+    }
+
+    /// A wall for a scan that tests its walls in any order: cheaper than [`Wall::new`], with
+    /// its numbers where they decide anything. Its distance is exact only within
+    /// [`EXACT_BELOW_M`] of its bounding box; and of the walls [`Wall::new`] finds out of
+    /// range (those whose rays cannot hit within range), only those whose bounding box is out
+    /// of range too are found so.
+    fn bounded(view: &View, a: Vec2, b: Vec2) -> Self {
+        let p = view.position;
+        let dx = (a.east.min(b.east) - p.east).max(p.east - a.east.max(b.east));
+        let dy = (a.north.min(b.north) - p.north).max(p.north - a.north.max(b.north));
+        let (dx, dy) = (dx.max(0.0), dy.max(0.0));
+        let box_sq = dx * dx + dy * dy;
+        if box_sq < EXACT_BELOW_M * EXACT_BELOW_M {
+            return Wall::new(view, a, b);
+        }
+        // Out of range: its distance d, at least the box's, gives d (1 - 1e-9) - 1e-9 at
+        // least the range, so [`Wall::new`]'s bound is the range or more.
+        let out = box_sq >= view.in_range_below_sq && far_from_line(view, a, b);
+        Wall {
+            a,
+            b,
+            distance: EXACT_BELOW_M,
+            nearest_hit: if out { view.range } else { f64::NEG_INFINITY },
         }
     }
 
@@ -217,21 +253,39 @@ impl Nearest {
         self.count += 1;
     }
 
-    /// Tests each wall's wedge with `sensor`, nearest first. Every wedge's rays are found
-    /// first: that work does not depend on the rays' ranges, so the processor overlaps the
-    /// walls' (long) chains of arithmetic.
-    fn test(&mut self, sensor: &ScanSensor<'_>, view: &View, ranges: &mut [f64]) {
+    /// Tests each wall's wedge with `sensor`, nearest first (ties in the order met): the
+    /// order that decides between a hit at -0 and one at +0 as the index's order does.
+    fn test_nearest_first(&mut self, sensor: &ScanSensor<'_>, view: &View, ranges: &mut [f64]) {
         let order = &mut self.order[..self.count];
         order.sort_unstable();
-        let mut spans = [Spans::default(); NEAREST_MAX];
-        for (spans, &key) in spans.iter_mut().zip(order.iter()) {
-            let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
-            *spans = sensor.wedge(view, &self.walls[k], ranges.len());
-        }
-        for (spans, &key) in spans.iter().zip(order.iter()) {
-            let k = (key & (NEAREST_MAX as u64 - 1)) as usize;
-            sensor.test_rays(view, &self.walls[k], *spans, ranges);
-        }
+        let mask = NEAREST_MAX as u64 - 1;
+        let ks = order.iter().map(|&key| (key & mask) as usize);
+        test_in(&self.walls, ks, sensor, view, ranges);
+    }
+
+    /// Tests each wall's wedge with `sensor` in the order met: the same numbers when no hit
+    /// can be at 0 (every ray keeps the least of its hits, whatever their order).
+    fn test_as_met(&self, sensor: &ScanSensor<'_>, view: &View, ranges: &mut [f64]) {
+        test_in(&self.walls, 0..self.count, sensor, view, ranges);
+    }
+}
+
+/// Tests the wedges of `walls[k]` for each `k` of `ks` (at most [`NEAREST_MAX`]), in that
+/// order. Every wedge's rays are found first: that work does not depend on the rays' ranges,
+/// so the processor overlaps the walls' (long) chains of arithmetic.
+fn test_in(
+    walls: &[Wall],
+    ks: impl Iterator<Item = usize> + Clone,
+    sensor: &ScanSensor<'_>,
+    view: &View,
+    ranges: &mut [f64],
+) {
+    let mut spans = [Spans::default(); NEAREST_MAX];
+    for (spans, k) in spans.iter_mut().zip(ks.clone()) {
+        *spans = sensor.wedge(view, &walls[k], ranges.len());
+    }
+    for (spans, k) in spans.iter().zip(ks) {
+        sensor.test_rays(view, &walls[k], *spans, ranges);
     }
 }
 
@@ -275,10 +329,9 @@ impl<'w> ScanSensor<'w> {
     /// elements are left alone): the distance to the first wall along each ray, or infinity.
     /// Allocates nothing.
     ///
-    /// Each wall is tested against the rays of the wedge it subtends, nearest wall first, so
-    /// that a ray which already met a wall nearer than the next one can be (see
-    /// [`Wall::nearest_hit`]) skips the test: the numbers testing every ray of every wedge
-    /// gives, with far fewer tests.
+    /// Each wall is tested against the rays of the wedge it subtends, nearest wall first; a
+    /// wall no ray can meet within range is not tested: the
+    /// numbers testing every ray of every wedge gives, with far fewer tests.
     pub fn scan_into(&self, position: Vec2, heading: Heading, ranges: &mut [f64]) {
         if let Some(view) = self.view(position, heading, ranges) {
             self.scan_looked_up(&view, &mut ranges[..view.rays]);
@@ -312,6 +365,10 @@ impl<'w> ScanSensor<'w> {
             hsc: sin_cos(heading),
             range: self.geometry.range_m,
             rays: n,
+            in_range_below_sq: {
+                let r = self.geometry.range_m * (1.0 + 1e-6) + 1e-6;
+                r * r
+            },
         })
     }
 
@@ -322,7 +379,7 @@ impl<'w> ScanSensor<'w> {
     fn scan_nearby(&self, nearby: &mut NearbyWalls, view: &View, ranges: &mut [f64]) -> bool {
         let mut nearest = Nearest::new();
         for (_, a, b) in self.world.walls_near(nearby, view.position, view.range) {
-            let wall = Wall::new(view, a, b);
+            let wall = Wall::bounded(view, a, b);
             if wall.distance < ON_IT_ORDER_M || nearest.is_full() {
                 return false;
             }
@@ -330,7 +387,7 @@ impl<'w> ScanSensor<'w> {
                 nearest.push(wall);
             }
         }
-        nearest.test(self, view, ranges);
+        nearest.test_as_met(self, view, ranges);
         true
     }
 
@@ -350,7 +407,7 @@ impl<'w> ScanSensor<'w> {
         }
         // Ties in the index's order: a hit at t = 0 may be -0 or +0, and the first one met is
         // kept.
-        nearest.test(self, view, ranges);
+        nearest.test_nearest_first(self, view, ranges);
         // A crowded map: the rest in the index's order (the walls the aircraft is on among
         // them came after those among the first in that order too).
         for (_, o) in candidates {
