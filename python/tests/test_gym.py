@@ -284,6 +284,8 @@ def test_bad_arguments_are_input_errors():
         mg.UrbanFlightEnv(map=MAP, sensor="rays")
     with pytest.raises(mavguide.InputError, match="num_envs"):
         mg.UrbanFlightVectorEnv(0, map=MAP)
+    with pytest.raises(mavguide.InputError, match="num_envs must be 1 to 65536"):
+        mg.UrbanFlightVectorEnv(65537, map=MAP)
     env = mg.UrbanFlightVectorEnv(2, map=MAP)
     env.reset(seed=0)
     with pytest.raises(mavguide.InputError, match="not a yaw rate"):

@@ -29,6 +29,10 @@ use std::sync::Arc;
 /// to the target from the heading, the distance to it, the airspeed.
 const EXTRA: usize = 5;
 
+/// The most flights one environment steps: each holds some 16 KB (its simulator, its scan's
+/// buffer, the walls kept near it), so at most some 1 GB.
+const MAX_ENVS: usize = 1 << 16;
+
 /// What the agent flies: the state the observation's rays and the aircraft give no name to.
 const AGENT: StateLabel = StateLabel {
     number: 0,
@@ -121,10 +125,9 @@ impl FlightEnvs {
         record: bool,
     ) -> PyResult<Self> {
         guarded(|| {
-            if num_envs == 0 || num_envs > 1 << 20 {
+            if num_envs == 0 || num_envs > MAX_ENVS {
                 return Err(input(format!(
-                    "num_envs must be 1 to {}, got {num_envs}",
-                    1 << 20
+                    "num_envs must be 1 to {MAX_ENVS} (each flight holds some 16 KB), got {num_envs}"
                 )));
             }
             crate::errors::check_window("area", area)?;
