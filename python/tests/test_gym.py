@@ -130,6 +130,25 @@ def test_collision_terminates_with_the_penalty():
     assert rewards[-1] == pytest.approx(-100.0 + 0.1 - 0.01, abs=1e-3)
 
 
+def red_pixels(image):
+    """The pixels of the collision's red "x" (`mavguide run --plot`'s colour, #d61e1e)."""
+    r, g, b = (image[..., k].astype(int) for k in range(3))
+    return int(((r > 180) & (g < 80) & (b < 80)).sum())
+
+
+def test_render_marks_the_collision():
+    env = mg.UrbanFlightEnv(SCENARIO, starts="scenario", render_mode="rgb_array")
+    env.reset(seed=0)
+    fly(env, np.zeros(300))  # not yet at the wall
+    assert red_pixels(env.render()) == 0
+    while True:
+        _, _, term, trunc, info = env.step(np.array([0.0], dtype=np.float32))
+        if term or trunc:
+            break
+    assert info["outcome"] == "collided"
+    assert red_pixels(env.render()) > 20
+
+
 def test_capture_terminates_with_the_bonus():
     env = mg.UrbanFlightEnv(
         SCENARIO, starts="scenario", target={"position": [0, 30]}, reward={"capture": 7.0}

@@ -395,12 +395,12 @@ impl FlightEnvs {
             if !slot.started {
                 return Err(input("render: reset the environment first"));
             }
-            let target = self.fleet.borrow_dependent()[index].target();
+            let flight = &self.fleet.borrow_dependent()[index];
             let view = mavguide_plot::FlightView {
                 samples: &slot.path,
                 transitions: &[],
-                collision: None,
-                target,
+                collision: flight.collision(),
+                target: flight.target(),
                 label: None,
                 states: &[],
             };

@@ -687,6 +687,11 @@ impl<'w> Flight<'w> {
         &self.target
     }
 
+    /// The collision, once the flight has collided.
+    pub fn collision(&self) -> Option<Collision> {
+        self.measures.collision
+    }
+
     /// Time now, seconds.
     pub fn t_s(&self) -> f64 {
         self.t
