@@ -1,10 +1,11 @@
-//! N flights stepped one after another, as the Python vector environment steps them
-//! (`python/bench/vector_env.py`, whose city of blocks this is: 11 x 11 buildings 20 m square
-//! at a 40 m pitch): the kinematic aircraft, the default scan (49 rays over 240 deg, 30 m),
-//! random yaw-rate commands within 2 rad/s, each flight restarted in place
-//! (`Flight::restart`) from one street crossing to another when it ends. Prints steps per
-//! second at N = 1, 16 and 256 and a checksum of the scans; the Rust side of the
-//! environment's step without Python, so that the simulator's speed can be followed alone.
+//! N flights stepped one after another, as the Python vector environment steps them, in the
+//! city of its bench (`python/bench/vector_env.py`: 11 x 11 buildings 20 m square at a 40 m
+//! pitch): the kinematic aircraft, the default scan (49 rays over 240 deg, 30 m), random
+//! yaw-rate commands within 2 rad/s, each flight restarted in place (`Flight::restart`)
+//! between random points of free space when it ends. Prints steps per second at N = 1, 16
+//! and 256 and a checksum of the scans: the simulator's side of the environment's step,
+//! without Python. (Its own random episodes meet fewer walls than the environment bench's:
+//! some 6 a scan against 10, so it runs faster.)
 //!
 //! `cargo bench -p mavguide-sim --bench fleet [-- STEPS]` (default 3,000,000 steps per N), or
 //! `valgrind --tool=callgrind target/release/deps/fleet-<hash> 100000`.
@@ -56,23 +57,29 @@ impl Stream {
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
 
-    /// A street crossing of the city (free space), metres.
-    fn crossing(&mut self) -> Vec2 {
-        let k = |u: f64| 30.0 + 40.0 * (u * 10.0).floor();
-        Vec2::new(k(self.next()), k(self.next()))
+    /// A point of free space in the environment bench's area (-10 to 430 m each way), at
+    /// least 1 m from any wall, as its random starts and targets are.
+    fn free_point(&mut self, world: &World) -> Vec2 {
+        loop {
+            let p = Vec2::new(self.next() * 440.0 - 10.0, self.next() * 440.0 - 10.0);
+            let clear = world.nearest_wall(p).is_none_or(|(_, d)| d >= 1.0);
+            if clear && world.contains(p).is_none() {
+                return p;
+            }
+        }
     }
 }
 
-/// An episode's setup and aircraft: from one crossing to another.
-fn episode(stream: &mut Stream) -> (FlightSetup, Kinematic) {
+/// An episode's setup and aircraft: between two random points of free space.
+fn episode(world: &World, stream: &mut Stream) -> (FlightSetup, Kinematic) {
     let setup = FlightSetup {
-        target: TargetTrack::Fixed(stream.crossing()),
+        target: TargetTrack::Fixed(stream.free_point(world)),
         sensor: SensorConfig::Scan(DEFAULT_SCAN),
         sim: SimConfig::default(),
         faults: Default::default(),
     };
     let pose = Pose {
-        position: stream.crossing(),
+        position: stream.free_point(world),
         heading: Heading::from_radians(stream.next() * std::f64::consts::TAU),
     };
     (setup, Kinematic::new(KinematicParams::default(), pose))
@@ -81,12 +88,12 @@ fn episode(stream: &mut Stream) -> (FlightSetup, Kinematic) {
 /// Steps per second of `n` flights over `steps` steps in all, and the scans' checksum.
 fn fleet(world: &World, n: usize, steps: usize) -> (f64, f64) {
     let mut stream = Stream(0x9e37_79b9_7f4a_7c15);
-    let (setup, vehicle) = episode(&mut stream);
+    let (setup, vehicle) = episode(world, &mut stream);
     let prototype = Flight::new(world, &setup, &vehicle);
     let mut flights = vec![prototype; n];
     let mut vehicles = Vec::with_capacity(n);
     for flight in &mut flights {
-        let (setup, vehicle) = episode(&mut stream);
+        let (setup, vehicle) = episode(world, &mut stream);
         flight.restart(&setup, &vehicle);
         vehicles.push(vehicle);
     }
@@ -108,7 +115,7 @@ fn fleet(world: &World, n: usize, steps: usize) -> (f64, f64) {
                 memory_full: false,
             };
             if flight.act(vehicle, &out).is_some() {
-                let (setup, next) = episode(&mut stream);
+                let (setup, next) = episode(world, &mut stream);
                 *vehicle = next;
                 flight.restart(&setup, &*vehicle);
             }
