@@ -220,10 +220,7 @@ impl FlightEnvs {
                 }
             };
             // Every flight a clone of one: they share the scan's tables.
-            let first = scenario
-                .vehicle
-                .build(scenario.start)
-                .map_err(|e| error(Kind::Scenario, e))?;
+            let first = vehicle_at(&scenario, scenario.start)?;
             let setup = scenario.flight_setup();
             let fleet = Fleet::new(Arc::clone(&map), |m| {
                 let flight = Flight::new(&m.world, &setup, &*first);
@@ -247,7 +244,7 @@ impl FlightEnvs {
                 fleet,
             };
             for i in 0..num_envs {
-                let vehicle = envs.vehicle_at(envs.scenario.start)?;
+                let vehicle = vehicle_at(&envs.scenario, envs.scenario.start)?;
                 envs.slots.push(Slot {
                     rng: ChaCha8Rng::seed_from_u64(i as u64),
                     started: false,
@@ -425,6 +422,14 @@ impl FlightEnvs {
     }
 }
 
+/// The scenario's aircraft at `start`.
+fn vehicle_at(scenario: &Scenario, start: Pose) -> PyResult<Box<dyn Vehicle + Send + Sync>> {
+    scenario
+        .vehicle
+        .build(start)
+        .map_err(|e| error(Kind::Scenario, e))
+}
+
 /// The RGB pixels of a PNG the plot crate drew: width, height, rows top first.
 fn rgb_pixels(png_bytes: &[u8]) -> Result<(usize, usize, Vec<u8>), String> {
     let mut decoder = png::Decoder::new(png_bytes);
@@ -473,13 +478,6 @@ impl FlightEnvs {
                 self.obs_size()
             )))
         }
-    }
-
-    fn vehicle_at(&self, start: Pose) -> PyResult<Box<dyn Vehicle + Send + Sync>> {
-        self.scenario
-            .vehicle
-            .build(start)
-            .map_err(|e| error(Kind::Scenario, e))
     }
 
     /// The next episode's start and target, and the number that seeds its faults.
@@ -531,7 +529,7 @@ impl FlightEnvs {
             setup.target = TargetTrack::Fixed(target);
         }
         setup.faults.stream = seed;
-        let vehicle = self.vehicle_at(start)?;
+        let vehicle = vehicle_at(&self.scenario, start)?;
         let observing = self.observing();
         let slot = &mut self.slots[index];
         slot.vehicle = vehicle;

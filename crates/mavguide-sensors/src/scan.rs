@@ -467,11 +467,10 @@ impl<'w> ScanSensor<'w> {
             }
             let (ranges, offsets) = (&mut ranges[lo..hi], &self.fan.offsets[lo..hi]);
             if hit.test_all(view.hsc, offsets, ranges) {
-                // A ray parallel to the wall: the general test, for those rays alone.
                 for (r, &offset) in ranges.iter_mut().zip(offsets) {
                     let d = ray_direction(view.hsc, offset);
                     if d.cross(hit.e) == 0.0 {
-                        hit.test(d, r);
+                        hit.test_parallel(d, r);
                     }
                 }
             }
@@ -552,7 +551,7 @@ impl Hit {
         }
     }
 
-    /// [`Self::test`] for every ray of `offsets` (for a heading with (sin, cos) `hsc`) but
+    /// The exact ray test for every ray of `offsets` (for a heading with (sin, cos) `hsc`) but
     /// those parallel to the wall, which it leaves alone and says there are. Straight-line
     /// code: the compiler tests several rays at once.
     #[inline]
@@ -571,27 +570,13 @@ impl Hit {
         parallel
     }
 
-    /// Lowers `r` to the hit along the ray of unit direction `d`, if it is nearer and within
-    /// range.
-    #[inline]
-    fn test(&self, d: Vec2, r: &mut f64) {
-        let denom = d.cross(self.e);
-        if denom == 0.0 {
-            // Parallel: rare, left to the general test.
-            if let Some(t) = ray_segment_hit_along(self.a, self.b, self.position, d) {
-                if t < self.range && t < *r {
-                    *r = t;
-                }
+    /// Lowers `r` to the hit along the ray of unit direction `d`, parallel to the wall, if it
+    /// is nearer and within range: the general test, for the rays [`Self::test_all`] leaves.
+    fn test_parallel(&self, d: Vec2, r: &mut f64) {
+        if let Some(t) = ray_segment_hit_along(self.a, self.b, self.position, d) {
+            if t < self.range && t < *r {
+                *r = t;
             }
-            return;
-        }
-        let t = self.w_cross_e / denom;
-        if !(t >= 0.0 && t < self.range && t < *r) {
-            return;
-        }
-        let s = self.w.cross(d) / denom;
-        if (0.0..=1.0).contains(&s) {
-            *r = t;
         }
     }
 }
